@@ -28,10 +28,7 @@
 // anchors the curves are linear. C_l is odd and C_d even in alpha.
 #include "heli/airfoil.hpp"
 
-#include <array>
-#include <cmath>
 #include <cstddef>
-#include <numbers>
 
 namespace hsim::heli {
 namespace {
@@ -63,15 +60,6 @@ constexpr Anchor kDrag[] = {
     {175, 0.0350},   {180, 0.0250},
 };
 
-// Uniform 0.5 deg table built at compile time from the anchors.
-constexpr int kSteps = 360;  // 0 .. 180 deg
-constexpr double kStepDeg = 180.0 / kSteps;
-
-struct Table {
-  std::array<double, kSteps + 1> cl{};
-  std::array<double, kSteps + 1> cd{};
-};
-
 template <std::size_t N>
 constexpr double interpolate(const Anchor (&a)[N], double alpha_deg) {
   std::size_t j = 0;
@@ -81,37 +69,22 @@ constexpr double interpolate(const Anchor (&a)[N], double alpha_deg) {
   return a[j].value + f * (a[j + 1].value - a[j].value);
 }
 
-constexpr Table build() {
-  Table t;
-  for (int i = 0; i <= kSteps; ++i) {
-    const double a = i * kStepDeg;
+constexpr detail::Naca0012Table build() {
+  detail::Naca0012Table t;
+  for (int i = 0; i <= detail::Naca0012Table::kSteps; ++i) {
+    const double a = i * detail::Naca0012Table::kStepDeg;
     t.cl[static_cast<std::size_t>(i)] = interpolate(kLift, a);
     t.cd[static_cast<std::size_t>(i)] = interpolate(kDrag, a);
   }
   return t;
 }
 
-constexpr Table kTable = build();
-static_assert(kTable.cl[0] == 0.0 && kTable.cl[kSteps] == 0.0);
+constexpr detail::Naca0012Table kBuilt = build();
+static_assert(kBuilt.cl[0] == 0.0 && kBuilt.cl[detail::Naca0012Table::kSteps] == 0.0);
 
 }  // namespace
 
-SectionCoefficients naca0012(double alpha_rad) noexcept {
-  constexpr double kPi = std::numbers::pi;
-  double a = alpha_rad;
-  if (a > kPi || a < -kPi) a = std::remainder(a, 2.0 * kPi);  // to [-pi, pi]
-  const double sign = a < 0.0 ? -1.0 : 1.0;
-  a = std::fabs(a) * (180.0 / kPi / kStepDeg);
-  if (!(a >= 0.0)) a = 0.0;  // NaN guard: keep the index valid
-  if (a > kSteps) a = kSteps;
-  int i = static_cast<int>(a);
-  if (i >= kSteps) i = kSteps - 1;
-  const double f = a - i;
-  const auto k = static_cast<std::size_t>(i);
-  SectionCoefficients c;
-  c.lift = sign * (kTable.cl[k] + f * (kTable.cl[k + 1] - kTable.cl[k]));
-  c.drag = kTable.cd[k] + f * (kTable.cd[k + 1] - kTable.cd[k]);
-  return c;
-}
+// The uniform table the inline lookup in airfoil.hpp reads, built at compile time from the anchors.
+constinit const detail::Naca0012Table detail::kNaca0012 = kBuilt;
 
 }  // namespace hsim::heli

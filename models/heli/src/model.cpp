@@ -167,6 +167,7 @@ Model::Model(Params params) : p_(std::move(params)) {
   }
   const double ct = std::cos(p_.tail_rotor.cant_rad), stc = std::sin(p_.tail_rotor.cant_rad);
   tail_thrust_dir_body_ = Vec3(0.0, m.rotation * ct, -stc);
+  tan_delta3_ = std::tan(m.delta3_rad);
 }
 
 double Model::nominal_dt_s(int steps_per_rev) const noexcept {
@@ -202,18 +203,19 @@ void Model::derivatives(const State& x, const Inputs& in, double rho, double /*s
   const Vec3 w_h = sgn * (t_hb * omega);
   // The accelerations y = [a_cg (body, 3), alpha (body, 3), Omega_dot] are
   // unknown: blade and fuselage accelerations are solved together below.
-  // Acceleration-dependent quantities are carried as value + Jacobian (3 x 7).
+  // Acceleration-dependent quantities are carried as value + Jacobian (3 x 7)
+  // with respect to the rotor-frame unknowns z = [A, W, Omega_dot] = T y:
+  // A = t_hb (a_cg - r_hub x alpha) is the hub's acceleration and
+  // W = sgn t_hb alpha the angular acceleration, both in the rotor frame. In z
+  // the hub acceleration's Jacobian is [I 0 0] and the rotor's angular
+  // acceleration's [0 I up], so every blade's Jacobian is a few rank-one
+  // terms; T is applied once per evaluation, to the hub loads' Jacobians.
   using Jac = Eigen::Matrix<double, 3, 7>;
+  using Row7 = Eigen::Matrix<double, 1, 7>;
   const Vec3 a_hub0 = t_hb * (omega.cross(omega.cross(r_hub)) - gravity_body);  // specific, rotor frame
-  Jac j_ahub = Jac::Zero();
-  j_ahub.leftCols<3>() = t_hb;
-  j_ahub.block<3, 3>(0, 3).noalias() = -t_hb * skew3(r_hub);
   const Vec3 v_hub = t_hb * (v_air + omega.cross(r_hub));
   const Vec3 w_tot = w_h + big_omega * up;
   const Vec3 alpha_tot0 = w_h.cross(big_omega * up);
-  Jac j_atot = Jac::Zero();
-  j_atot.block<3, 3>(0, 3) = sgn * t_hb;
-  j_atot.col(6) = up;
 
   // Inflow: wind-axis Pitt-Peters quantities.
   const double mu_x = -v_hub.x() / omega_r, mu_y = -v_hub.y() / omega_r;  // in-plane air velocity (downstream)
@@ -230,16 +232,21 @@ void Model::derivatives(const State& x, const Inputs& in, double rho, double /*s
   const double lam0_blade = m.induced_power_factor * lam0_eff;
 
   const double s_b = m.blade_first_moment_kgm, i_b = m.blade_flap_inertia_kgm2, e = m.hinge_offset_m;
-  const double tan_d3 = std::tan(m.delta3_rad);
+  const double tan_d3 = tan_delta3_;
+  const double c_sb = s_b / i_b;
+  const double m_bl = m.blade_mass_kg;
   const BladeAngles& ctl = in.controls;
   const double half_rho_c = 0.5 * rho * m.chord_m;
   const int ns = m.stations;
 
   const double c_psi0 = std::cos(x.rotor.azimuth_rad), s_psi0 = std::sin(x.rotor.azimuth_rad);
   Vec3 f_hub = Vec3::Zero(), m_hub = Vec3::Zero();
-  Jac j_fhub = Jac::Zero(), j_mhub = Jac::Zero();
+  // Sums over the blades for the hub loads' Jacobians in z (see after the loop).
+  Vec3 sum_h = Vec3::Zero(), sum_rh = Vec3::Zero();
+  Eigen::Matrix3d sum_q = Eigen::Matrix3d::Zero();
+  Jac sum_rf = Jac::Zero(), sum_rm = Jac::Zero();
   std::array<double, kMaxBlades> ddbeta0{}, ddzeta0{};
-  std::array<Eigen::Matrix<double, 1, 7>, kMaxBlades> g_beta, g_zeta;
+  std::array<Row7, kMaxBlades> g_beta, g_zeta;
   double thrust = 0.0, torque_aero = 0.0, mom_s = 0.0, mom_c = 0.0;
   for (int k = 0; k < nb; ++k) {
     const auto u = static_cast<std::size_t>(k);
@@ -293,11 +300,12 @@ void Model::derivatives(const State& x, const Inputs& in, double rho, double /*s
     }
 
     // Blade equations (rigid slender blade on a spherical hinge, pitch
-    // bearing outboard), affine in the unknown accelerations y.
-    const Vec3 alpha0 = alpha_tot0 - dzeta * w_h.cross(up) - dbeta * w_lag.cross(e_t1);  // + j_atot y
+    // bearing outboard), affine in the unknown accelerations z. The hinge
+    // acceleration's Jacobian is j_ah = [I, -skew(r_h), -(r_h x up)], the
+    // rotor's angular acceleration's [0, I, up].
+    const Vec3 alpha0 = alpha_tot0 - dzeta * w_h.cross(up) - dbeta * w_lag.cross(e_t1);  // + [0 I up] z
     const Vec3 a_h0 = a_hub0 + alpha_tot0.cross(r_h) + w_tot.cross(w_tot.cross(r_h));   // specific (gravity removed)
-    Jac j_ah = j_ahub;
-    j_ah.noalias() -= skew3(r_h) * j_atot;
+    const Vec3 rh_x_up = r_h.cross(up);
     const Vec3 inertial0 = -s_b * b.cross(a_h0) - i_b * b.cross(w_b) * w_b.dot(b);
     const double q_beta = -m.flap_spring_Nmprad * beta;
     const double q_zeta = -m.lag_spring_Nmprad * zeta - m.lag_damper_Nmsprad * dzeta;
@@ -306,26 +314,37 @@ void Model::derivatives(const State& x, const Inputs& in, double rho, double /*s
     ddbeta0[u] = e_t1.dot(alpha0) + (q_beta - e_t1.dot(total0)) / i_b;
     ddzeta0[u] = (up.dot(alpha0) - sbt * alpha0.dot(b) + (q_zeta - up.dot(total0)) / i_b) * inv_c2;
     const Vec3 etxb = e_t1.cross(b), upxb = up.cross(b);
-    g_beta[u].noalias() = e_t1.transpose() * j_atot;
-    g_beta[u].noalias() += (s_b / i_b) * etxb.transpose() * j_ah;
-    g_zeta[u].noalias() = (up - sbt * b).transpose() * j_atot;
-    g_zeta[u].noalias() += (s_b / i_b) * upxb.transpose() * j_ah;
-    g_zeta[u] *= inv_c2;
+    // g = a^T [0 I up] + c v^T j_ah, with v^T skew(r_h) = (v x r_h)^T.
+    const auto blade_row = [&](const Vec3& a, const Vec3& v, double scale, Row7& g) {
+      g.segment<3>(0) = (scale * c_sb) * v.transpose();
+      g.segment<3>(3) = scale * (a - c_sb * v.cross(r_h)).transpose();
+      g(6) = scale * (a.dot(up) - c_sb * v.dot(rh_x_up));
+    };
+    blade_row(e_t1, etxb, 1.0, g_beta[u]);
+    blade_row(up - sbt * b, upxb, inv_c2, g_zeta[u]);
 
     // Loads on the hub: hinge force (affine in y) and the moment through the
     // hinge springs, damper and pitch link.
+    // The hinge force's Jacobian, j_f = -m_b j_ah + s_b skew(b) j_ab with the
+    // blade's angular acceleration j_ab = [0 I up] - e_t1 g_beta - up g_zeta,
+    // is [-m_b I, skew(h), h x up] - s_b ((b x e_t1) g_beta + (b x up) g_zeta)
+    // with h = m_b r_h + s_b b; its moment about the hub is skew(r_h) j_f.
+    // Only the sums over the blades are kept.
     const Vec3 alpha_b0 = alpha0 - ddbeta0[u] * e_t1 - ddzeta0[u] * up;
-    Jac j_ab = j_atot;
-    j_ab.noalias() -= e_t1 * g_beta[u];
-    j_ab.noalias() -= up * g_zeta[u];
-    const Vec3 f_on_hub0 = f_aero - m.blade_mass_kg * a_h0 - s_b * alpha_b0.cross(b) - s_b * w_b.cross(w_b.cross(b));
-    Jac j_f = -m.blade_mass_kg * j_ah;
-    j_f.noalias() += s_b * skew3(b) * j_ab;
+    const Vec3 f_on_hub0 = f_aero - m_bl * a_h0 - s_b * alpha_b0.cross(b) - s_b * w_b.cross(w_b.cross(b));
     const Vec3 m_on_blade = q_beta * (-e_t1) + q_zeta * (-up) + (q_zeta * sbt / std::max(cb, 0.5)) * e_r1;
     f_hub += f_on_hub0;
     m_hub += r_h.cross(f_on_hub0) - m_on_blade;
-    j_fhub += j_f;
-    j_mhub.noalias() += skew3(r_h) * j_f;
+    const Vec3 h = m_bl * r_h + s_b * b;
+    const Vec3 bxet = -etxb, bxup = -upxb;
+    sum_h += h;
+    sum_rh += r_h;
+    sum_q.noalias() += h * r_h.transpose();  // skew(r_h) skew(h) = h r_h^T - (r_h . h) I
+    sum_q.diagonal().array() -= r_h.dot(h);
+    sum_rf.noalias() += bxet * g_beta[u];
+    sum_rf.noalias() += bxup * g_zeta[u];
+    sum_rm.noalias() += r_h.cross(bxet) * g_beta[u];
+    sum_rm.noalias() += r_h.cross(bxup) * g_zeta[u];
     d.v(kFlap + k) = dbeta;
     d.v(kLag + k) = dzeta;
     if (out != nullptr) {
@@ -335,6 +354,28 @@ void Model::derivatives(const State& x, const Inputs& in, double rho, double /*s
   }
   for (int k = nb; k < kMaxBlades; ++k) {
     d.v(kFlap + k) = d.v(kFlapRate + k) = d.v(kLag + k) = d.v(kLagRate + k) = 0.0;
+  }
+  // The hub loads' Jacobians in z, then in y: J_y = J_z T with
+  // T = [[t_hb, -t_hb skew(r_hub), 0], [0, sgn t_hb, 0], [0, 0, 1]].
+  const auto to_y = [&](const Jac& jz, Jac& jy) {
+    jy.leftCols<3>().noalias() = jz.leftCols<3>() * t_hb;
+    jy.middleCols<3>(3).noalias() = -jy.leftCols<3>() * skew3(r_hub);
+    jy.middleCols<3>(3).noalias() += sgn * jz.middleCols<3>(3) * t_hb;
+    jy.col(6) = jz.col(6);
+  };
+  Jac j_fhub, j_mhub;
+  {
+    Jac jz;
+    jz.leftCols<3>() = (-nb * m_bl) * Eigen::Matrix3d::Identity();
+    jz.middleCols<3>(3) = skew3(sum_h);
+    jz.col(6) = sum_h.cross(up);
+    jz.noalias() -= s_b * sum_rf;
+    to_y(jz, j_fhub);
+    jz.leftCols<3>() = -m_bl * skew3(sum_rh);
+    jz.middleCols<3>(3) = sum_q;
+    jz.col(6) = sum_q * up;
+    jz.noalias() -= s_b * sum_rm;
+    to_y(jz, j_mhub);
   }
 
   // Pitt-Peters (Peters & HaQuang 1988), wind axes: psi_w is the azimuth of
@@ -506,10 +547,14 @@ void Model::derivatives(const State& x, const Inputs& in, double rho, double /*s
   } else {
     y = a7.partialPivLu().solve(b7);
   }
+  Row7 z;
+  z.segment<3>(0) = (t_hb * (y.head<3>() - r_hub.cross(y.segment<3>(3)))).transpose();
+  z.segment<3>(3) = (sgn * (t_hb * y.segment<3>(3))).transpose();
+  z(6) = y(6);
   for (int k = 0; k < nb; ++k) {
     const auto u = static_cast<std::size_t>(k);
-    d.v(kFlapRate + k) = ddbeta0[u] + g_beta[u].dot(y.transpose());
-    d.v(kLagRate + k) = ddzeta0[u] + g_zeta[u].dot(y.transpose());
+    d.v(kFlapRate + k) = ddbeta0[u] + g_beta[u].dot(z);
+    d.v(kLagRate + k) = ddzeta0[u] + g_zeta[u].dot(z);
   }
   Vec3 a_cg, alpha;
   double rotor_accel;

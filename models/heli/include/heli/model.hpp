@@ -144,6 +144,7 @@ class Model {
   std::array<double, kMaxStations> st_lift_w_{};
   std::array<double, kMaxStations> st_twist_rad_{};
   std::array<double, kMaxBlades> blade_cos_{}, blade_sin_{};  // of 2 pi k / N_b
+  double tan_delta3_ = 0.0;
   double fus_mass_kg_ = 0.0;
   Vec3 fus_cg_body_m_ = Vec3::Zero();      // fuselage (non-blade) CG relative to the aircraft CG
   Eigen::Matrix<double, 6, 6> mass_matrix_ = Eigen::Matrix<double, 6, 6>::Identity();  // fuselage about the CG
