@@ -28,6 +28,7 @@ find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 pkg_check_modules(LIBEVDEV REQUIRED IMPORTED_TARGET libevdev)
+pkg_check_modules(SLEEF REQUIRED IMPORTED_TARGET sleef)
 
 add_subdirectory(rt)
 add_subdirectory(models)

@@ -446,18 +446,3 @@ TEST(Params, DefaultFrigateIsValid) {
   p.hull.gm_transverse_m = -1.0;
   EXPECT_NE(p.validate().find("gm_transverse_m"), std::string::npos);
 }
-
-#include "../../models/ship/src/fast_trig.hpp"
-
-TEST(FastTrig, MatchesLibmOverTheRunsPhaseRange) {
-  // |error| <= 4e-16 + 2e-16 |x| * 1e-6 against libm over |x| < 2e5 rad
-  // (the reduction loses ~|x| ulp(pi/2 lo); the polynomials are below 5e-17).
-  double worst = 0.0;
-  for (int i = 0; i < 200000; ++i) {
-    const double x = -2e5 + 2.0 * i + 0.123456789 * (i % 7);
-    double s, c;
-    hsim::ship::detail::fast_sincos(x, s, c);
-    worst = std::max(worst, std::max(std::abs(s - std::sin(x)), std::abs(c - std::cos(x))));
-  }
-  EXPECT_LT(worst, 1e-12);
-}

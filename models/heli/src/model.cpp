@@ -11,12 +11,15 @@
 #include "atmosphere/isa.hpp"
 #include "common/frames.hpp"
 #include "heli/airfoil.hpp"
+#include "vecmath/vecmath.hpp"
 
 namespace hsim::heli {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
 constexpr double kG = 9.80665;
+// tan(chi_max / 2) with the wake skew angle chi held at most 1 mrad below 90 deg.
+const double kWakeSkewXMax = std::tan(0.5 * (0.5 * kPi - 1e-3));
 
 // Layout of the integrated state as one fixed-size vector.
 constexpr int kPos = 0, kVel = 3, kQuat = 6, kOmega = 10;
@@ -239,7 +242,61 @@ void Model::derivatives(const State& x, const Inputs& in, double rho, double /*s
   const double half_rho_c = 0.5 * rho * m.chord_m;
   const int ns = m.stations;
 
-  const double c_psi0 = std::cos(x.rotor.azimuth_rad), s_psi0 = std::sin(x.rotor.azimuth_rad);
+  // The sines and cosines of every blade's flap and lag angle and of the
+  // azimuth, in one vector call.
+  const auto unb = static_cast<std::size_t>(nb), uns = static_cast<std::size_t>(ns);
+  std::array<double, 2 * kMaxBlades + 1> ang{}, ang_s{}, ang_c{};
+  for (std::size_t k = 0; k < unb; ++k) {
+    ang[k] = x.rotor.flap_rad[k];
+    ang[unb + k] = x.rotor.lag_rad[k];
+  }
+  ang[2 * unb] = x.rotor.azimuth_rad;
+  vecmath::sincos(ang.data(), ang_s.data(), ang_c.data(), 2 * unb + 1);
+  const double c_psi0 = ang_c[2 * unb], s_psi0 = ang_s[2 * unb];
+
+  // Pass 1: each blade's frame and the velocity components (u_t, u_p) at
+  // each of its elements; then every element's inflow angle in one call.
+  struct BladeFrame {
+    double cp, sp, cb, sbt;
+    Vec3 e_r1, e_t1, b, n_b, r_h, w_lag, w_b;
+    double theta_b;
+  };
+  std::array<BladeFrame, kMaxBlades> frame;
+  std::array<double, kMaxBlades * kMaxStations> el_ut{}, el_up{}, el_phi{};
+  for (int k = 0; k < nb; ++k) {
+    const auto u = static_cast<std::size_t>(k);
+    BladeFrame& f = frame[u];
+    // blade azimuth psi0 + 2 pi k / N by the angle-sum identities (one sin/cos per evaluation)
+    f.cp = c_psi0 * blade_cos_[u] - s_psi0 * blade_sin_[u];
+    f.sp = s_psi0 * blade_cos_[u] + c_psi0 * blade_sin_[u];
+    const double beta = x.rotor.flap_rad[u], dbeta = x.rotor.flap_rate_radps[u];
+    const double dzeta = x.rotor.lag_rate_radps[u];
+    f.cb = ang_c[u];
+    f.sbt = ang_s[u];
+    const double cz = ang_c[unb + u], sz = ang_s[unb + u];
+    const Vec3 e_r(-f.cp, f.sp, 0.0), e_t(f.sp, f.cp, 0.0);
+    f.e_r1 = cz * e_r - sz * e_t;
+    f.e_t1 = sz * e_r + cz * e_t;
+    f.b = f.cb * f.e_r1 + f.sbt * up;
+    f.n_b = f.cb * up - f.sbt * f.e_r1;
+    f.r_h = e * e_r;
+    f.w_lag = w_h + (big_omega - dzeta) * up;
+    f.w_b = f.w_lag - dbeta * f.e_t1;
+    f.theta_b = ctl.theta0_rad + ctl.theta1c_rad * f.cp + ctl.theta1s_rad * f.sp - tan_d3 * beta;
+    const Vec3 v_hinge = v_hub + w_tot.cross(f.r_h);
+    for (int j = 0; j < ns; ++j) {
+      const auto uj = static_cast<std::size_t>(j);
+      const double rr = st_r_m_[uj];
+      const Vec3 v_p = v_hinge + f.w_b.cross((rr - e) * f.b);
+      const double lam_local = lam0_blade + (rr / m.radius_m) * (lam_s * f.sp + lam_c * f.cp);
+      Vec3 w_rel = -v_p;
+      w_rel.z() += lam_local * omega_r;
+      el_ut[u * uns + uj] = -w_rel.dot(f.e_t1);
+      el_up[u * uns + uj] = -w_rel.dot(f.n_b);
+    }
+  }
+  vecmath::atan2(el_up.data(), el_ut.data(), el_phi.data(), unb * uns);
+
   Vec3 f_hub = Vec3::Zero(), m_hub = Vec3::Zero();
   // Sums over the blades for the hub loads' Jacobians in z (see after the loop).
   Vec3 sum_h = Vec3::Zero(), sum_rh = Vec3::Zero();
@@ -248,40 +305,26 @@ void Model::derivatives(const State& x, const Inputs& in, double rho, double /*s
   std::array<double, kMaxBlades> ddbeta0{}, ddzeta0{};
   std::array<Row7, kMaxBlades> g_beta, g_zeta;
   double thrust = 0.0, torque_aero = 0.0, mom_s = 0.0, mom_c = 0.0;
+  // Pass 2: the elements' loads, then each blade's equations and its loads on the hub.
   for (int k = 0; k < nb; ++k) {
     const auto u = static_cast<std::size_t>(k);
-    // blade azimuth psi0 + 2 pi k / N by the angle-sum identities (one sin/cos per evaluation)
-    const double cp = c_psi0 * blade_cos_[u] - s_psi0 * blade_sin_[u];
-    const double sp = s_psi0 * blade_cos_[u] + c_psi0 * blade_sin_[u];
+    const BladeFrame& f = frame[u];
+    const double cp = f.cp, sp = f.sp, cb = f.cb, sbt = f.sbt;
+    const Vec3 &e_r1 = f.e_r1, &e_t1 = f.e_t1, &b = f.b, &n_b = f.n_b, &r_h = f.r_h, &w_lag = f.w_lag, &w_b = f.w_b;
     const double beta = x.rotor.flap_rad[u], dbeta = x.rotor.flap_rate_radps[u];
     const double zeta = x.rotor.lag_rad[u], dzeta = x.rotor.lag_rate_radps[u];
-    const double cb = std::cos(beta), sbt = std::sin(beta), cz = std::cos(zeta), sz = std::sin(zeta);
-    const Vec3 e_r(-cp, sp, 0.0), e_t(sp, cp, 0.0);
-    const Vec3 e_r1 = cz * e_r - sz * e_t;
-    const Vec3 e_t1 = sz * e_r + cz * e_t;
-    const Vec3 b = cb * e_r1 + sbt * up;
-    const Vec3 n_b = cb * up - sbt * e_r1;
-    const Vec3 r_h = e * e_r;
-    const Vec3 w_lag = w_h + (big_omega - dzeta) * up;
-    const Vec3 w_b = w_lag - dbeta * e_t1;
-    const Vec3 v_hinge = v_hub + w_tot.cross(r_h);
-    const double theta_b = ctl.theta0_rad + ctl.theta1c_rad * cp + ctl.theta1s_rad * sp - tan_d3 * beta;
 
     Vec3 f_aero = Vec3::Zero(), m_aero = Vec3::Zero();
     for (int j = 0; j < ns; ++j) {
       const auto uj = static_cast<std::size_t>(j);
       const double rr = st_r_m_[uj];
       const double sd = rr - e;
-      const Vec3 v_p = v_hinge + w_b.cross(sd * b);
-      const double lam_local = lam0_blade + (rr / m.radius_m) * (lam_s * sp + lam_c * cp);
-      Vec3 w_rel = -v_p;
-      w_rel.z() += lam_local * omega_r;
-      const double u_t = -w_rel.dot(e_t1);
-      const double u_p = -w_rel.dot(n_b);
+      const double u_t = el_ut[u * uns + uj];
+      const double u_p = el_up[u * uns + uj];
       const double u2 = u_t * u_t + u_p * u_p;
       if (u2 < 1e-6) continue;
       const double uu = std::sqrt(u2);
-      const double alpha = theta_b + st_twist_rad_[uj] - std::atan2(u_p, u_t);
+      const double alpha = f.theta_b + st_twist_rad_[uj] - el_phi[u * uns + uj];
       const SectionCoefficients sc = naca0012(alpha);
       const double qd = half_rho_c * st_dr_m_[uj] * uu;  // times velocity components below
       const double cl = sc.lift * st_lift_w_[uj];
@@ -385,10 +428,13 @@ void Model::derivatives(const State& x, const Inputs& in, double rho, double /*s
     const double c_t = thrust / norm;
     const double c_s = mom_s / norm, c_c = mom_c / norm;
     const double lam_tot = lam0 + mu_z;
-    const double v_t = std::max(std::sqrt(mu * mu + lam_tot * lam_tot), 1e-3);
+    const double r_ml = std::sqrt(mu * mu + lam_tot * lam_tot);
+    const double v_t = std::max(r_ml, 1e-3);
     const double v_m = std::max((mu * mu + lam_tot * (lam_tot + lam0)) / v_t, 1e-3);
-    const double chi = std::atan2(mu, std::fabs(lam_tot));
-    const double xx = std::tan(0.5 * std::min(chi, 0.5 * kPi - 1e-3));
+    // X = tan(chi / 2) of the wake skew angle chi = atan2(mu, |lambda|), by
+    // tan(chi / 2) = sin chi / (1 + cos chi) = mu / (|lambda| + |(mu, lambda)|);
+    // chi is held below 90 deg by 1 mrad.
+    const double xx = r_ml > 0.0 ? std::min(mu / (std::fabs(lam_tot) + r_ml), kWakeSkewXMax) : 0.0;
     // downstream direction: air moves (mu_x, mu_y) in hub x, y; azimuth psi
     // with e_r = (-cos psi, sin psi): cos psi_w = -mu_x / mu, sin psi_w = mu_y / mu.
     double cw = 1.0, sw = 0.0;

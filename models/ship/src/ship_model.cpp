@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "fast_trig.hpp"
+#include "vecmath/vecmath.hpp"
 
 namespace hsim::ship {
 namespace {
@@ -83,7 +83,7 @@ ShipModel::ShipModel(const Params& p, const Sea& sea) : p_(p), sea_(sea), roll_(
   mass_sway_ = m * (1.0 + p_.man.sway_added_mass_fraction);
   inertia_yaw_ = p_.izz_kgm2() * (1.0 + p_.man.yaw_added_inertia_fraction);
   const std::size_t n = sea_.size();
-  for (auto* v : {&wave_.omega, &wave_.k, &wave_.cos_mu, &wave_.sin_mu, &wave_.eps, &scratch_.cos_th, &scratch_.sin_th,
+  for (auto* v : {&wave_.omega, &wave_.k, &wave_.cos_mu, &wave_.sin_mu, &wave_.eps, &scratch_.th, &scratch_.cos_th, &scratch_.sin_th,
                   &scratch_.thd, &scratch_.thdd})
     v->assign(n, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
@@ -197,10 +197,11 @@ void ShipModel::evaluate_node(double t, Node& out) noexcept {
   for (std::size_t i = 0; i < n; ++i) {
     const double cm = wave_.cos_mu[i], sm = wave_.sin_mu[i], k = wave_.k[i], w = wave_.omega[i];
     const double th = w * t - k * (x * cm + y * sm) + wave_.eps[i];
-    detail::fast_sincos(th, scratch_.sin_th[i], scratch_.cos_th[i]);
+    scratch_.th[i] = th;
     scratch_.thd[i] = w - k * (vxn * cm + vyn * sm);
     scratch_.thdd[i] = -k * (ax * cm + ay * sm);
   }
+  vecmath::sincos(scratch_.th.data(), scratch_.sin_th.data(), scratch_.cos_th.data(), n);
   // Pass 2: per channel, x = sum Re(C e^{i th}), x' = -sum th' Im(..),
   // x'' = -sum (th'^2 Re + th'' Im); two interleaved partial sums per
   // quantity to keep the additions' latency off the critical path.

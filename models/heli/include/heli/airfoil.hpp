@@ -27,6 +27,9 @@ extern const Naca0012Table kNaca0012;
 }  // namespace detail
 
 // alpha in radians, any value (wrapped to (-pi, pi]). C_l is odd and C_d even in alpha.
+#if defined(__GNUC__)
+[[gnu::always_inline]]
+#endif
 inline SectionCoefficients naca0012(double alpha_rad) noexcept {
   using T = detail::Naca0012Table;
   constexpr double kPi = std::numbers::pi;

@@ -200,7 +200,7 @@ class ShipModel {
     std::vector<double> omega, k, cos_mu, sin_mu, eps;
   } wave_;
   struct Scratch {
-    std::vector<double> cos_th, sin_th, thd, thdd;
+    std::vector<double> th, cos_th, sin_th, thd, thdd;
   } scratch_;
   std::array<std::vector<double>, kChannels> coef_re_, coef_im_;
   std::size_t refresh_cursor_ = 0;
