@@ -11,6 +11,7 @@
 
 #include <fmt/format.h>
 
+#include "common/units.hpp"
 #include "plot.hpp"
 #include "rt/report.hpp"
 
@@ -218,6 +219,22 @@ nlohmann::json write_run_report(const std::string& dir, const LoadedSetup& setup
   }
   nlohmann::json periods = nlohmann::json::array();
   for (const auto& p : sim.quiescent_periods()) periods.push_back({{"start_s", p.start_s}, {"duration_s", p.duration_s}});
+  // The aircraft at the end of the run (the last published step), full precision.
+  tasks::SimState last;
+  nlohmann::json final_state = nullptr;
+  if (sim.state().read(last) != 0) {
+    final_state = {{"t_s", last.t_s},
+                   {"north_m", last.pos_ned_m[0]},
+                   {"east_m", last.pos_ned_m[1]},
+                   {"height_m", -last.pos_ned_m[2]},
+                   {"airspeed_kt", units::mps_to_kt(last.airspeed_mps)},
+                   {"climb_mps", last.climb_rate_mps},
+                   {"roll_deg", units::rad_to_deg(last.roll_rad)},
+                   {"pitch_deg", units::rad_to_deg(last.pitch_rad)},
+                   {"heading_deg", units::rad_to_deg(last.heading_rad)},
+                   {"rotor_speed_radps", last.rotor_speed_radps},
+                   {"total_power_kW", last.total_power_W / 1000.0}};
+  }
   nlohmann::json exec = rt::to_json(ex);
   nlohmann::json j = {
       {"realtime", exec["realtime"]},
@@ -234,6 +251,7 @@ nlohmann::json write_run_report(const std::string& dir, const LoadedSetup& setup
         {"roll_deg", sim.trim().roll_rad * 57.29577951308232},
         {"collective", sim.trim().pilot.collective}}},
       {"quiescent_periods", periods},
+      {"final", final_state},
       {"recorder", {{"rows", sim.recorder_rows()}, {"dropped", sim.recorder_drops()}, {"file", "history.csv"}}},
       {"executive", exec},
       // The run itself (the executive's run, not the start-up and trim):

@@ -4,8 +4,9 @@
 - a small CPU-time campaign: the --json summary has the documented keys and
   agrees with rows.csv / rows.json; the figure is a PNG;
 - determinism: the same spec and seed give identical rows (every column
-  except the ones measured on the machine) locally, again, and split into
-  shards merged afterwards;
+  except the ones measured on the machine) locally, again, split into
+  shards merged afterwards, and with the narrower vector kernels of older
+  machines (HSIM_VECMATH_ISA=portable, sse2);
 - resume: a campaign stopped by SIGTERM part-way resumes without redoing the
   runs it had finished, and ends with the same rows;
 - one failing run is recorded as failed with its error; the others finish;
@@ -86,6 +87,13 @@ for i in range(3):
 p = subprocess.run([HSIM, "campaign", "merge", c, "--json"], capture_output=True, text=True, timeout=300)
 check(p.returncode == 0, f"merge exits 0 (got {p.returncode}: {p.stderr.strip()})")
 check(deterministic(rows(c), measured) == deterministic(ra, measured), "three shards merged give identical rows")
+# Machines of other vector widths: the same rows with the narrower SLEEF kernels (models/vecmath).
+for isa in ("portable", "sse2"):
+    v = os.path.join(TMP, "isa-" + isa)
+    pv = subprocess.run([HSIM, "campaign", "--no-progress", "--runs", "6", "--duration-s", "3", "--jobs", "2", "--out", v],
+                        capture_output=True, text=True, timeout=600, env={**os.environ, "HSIM_VECMATH_ISA": isa})
+    check(pv.returncode == 0 and "HSIM_VECMATH_ISA" not in pv.stderr, f"the campaign runs with HSIM_VECMATH_ISA={isa}")
+    check(deterministic(rows(v), measured) == deterministic(ra, measured), f"{isa} kernels give identical rows")
 # A merge of an incomplete directory says what is missing.
 d = os.path.join(TMP, "d")
 campaign("--runs", "6", "--duration-s", "3", "--jobs", "1", "--out", d, "--shard", "0/3")

@@ -2,7 +2,9 @@
 
 #include <sleef.h>
 
-#include <initializer_list>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
 
 #include "kernels.hpp"
 
@@ -42,8 +44,19 @@ Kernels kernels_for(Isa isa) noexcept {
   }
 }
 
+constexpr Isa kWidestFirst[] = {Isa::kAvx512, Isa::kAvx, Isa::kSse2, Isa::kPortable};
+
+// HSIM_VECMATH_ISA=portable|sse2|avx|avx512 narrows the choice (to compare
+// machines of different generations on one); otherwise the widest supported.
 Kernels choose() noexcept {
-  for (const Isa isa : {Isa::kAvx512, Isa::kAvx, Isa::kSse2}) {
+  if (const char* want = std::getenv("HSIM_VECMATH_ISA"); want != nullptr && *want != '\0') {
+    for (const Isa isa : kWidestFirst) {
+      if (std::strcmp(want, to_string(isa)) == 0 && supported(isa)) return kernels_for(isa);
+    }
+    std::fprintf(stderr, "hsim: HSIM_VECMATH_ISA=%s is not one of portable, sse2, avx, avx512 that this CPU runs; "
+                 "using the widest supported\n", want);
+  }
+  for (const Isa isa : kWidestFirst) {
     if (supported(isa)) return kernels_for(isa);
   }
   return kernels_for(Isa::kPortable);

@@ -10,7 +10,9 @@
 // rows. Accuracy: at most 1.0 ULP (SLEEF's u10 functions).
 //
 // The widest kernel the CPU and the OS support is chosen once, when the
-// library is loaded; a call is a function pointer, no allocation, no lock.
+// library is loaded (the environment variable HSIM_VECMATH_ISA = portable,
+// sse2, avx or avx512 may name a narrower one); a call is a function
+// pointer, no allocation, no lock.
 #include <cstddef>
 
 namespace hsim::vecmath {
