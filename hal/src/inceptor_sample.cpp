@@ -74,4 +74,34 @@ bool parse_failsafe(std::string_view name, FailSafe& out) noexcept {
   return true;
 }
 
+void fill_missing(InceptorSample& into, const InceptorSample& from, std::uint8_t device) noexcept {
+  bool filled = false;
+  for (std::size_t a = 0; a < kAxisCount; ++a) {
+    if (into.axes[a].state != ChannelState::kNoSource || from.axes[a].state == ChannelState::kNoSource) continue;
+    into.axes[a] = from.axes[a];
+    into.axes[a].device = device;
+    filled = true;
+  }
+  const bool into_valid = into.buttons_state == ChannelState::kValid;
+  const bool from_valid = from.buttons_state == ChannelState::kValid;
+  into.buttons = (into_valid ? into.buttons : 0) | (from_valid ? from.buttons : 0);
+  // The better of the two states: valid over stale over failed over waiting over none.
+  const auto rank = [](ChannelState st) noexcept {
+    switch (st) {
+      case ChannelState::kValid: return 4;
+      case ChannelState::kStale: return 3;
+      case ChannelState::kFailed: return 2;
+      case ChannelState::kWaiting: return 1;
+      case ChannelState::kNoSource: return 0;
+    }
+    return 0;
+  };
+  if (rank(from.buttons_state) > rank(into.buttons_state)) into.buttons_state = from.buttons_state;
+  if (filled && into.failsafe == FailSafe::kNone) into.failsafe = from.failsafe;
+  into.status |= from.status;
+  if (from.t_kernel_ns > into.t_kernel_ns) into.t_kernel_ns = from.t_kernel_ns;
+  into.seq += from.seq;
+}
+
 }  // namespace hsim::hal
+

@@ -146,6 +146,7 @@ class Simulation::Loading final : public rt::Task {
         source_(travel(c), static_cast<std::int64_t>(std::llround(c.link.timeout_s * 1e9))),
         // The loader reports at least every 20 ms (docs/control-loading.md).
         hub_(hal::LoaderInceptorSource::rig_spec(20.0, 50.0, 500.0)) {
+    for (std::size_t i = 0; i < hal::kLoaderAxes; ++i) centre_[i] = sim.pilot_trim_.stick[i];
     if (!sim.setup_.rig_links) return;
     if (std::string e = source_.open(c.link.host, c.link.port); !e.empty()) {
       throw std::runtime_error(fmt::format("control loader at {}:{}: {}", c.link.host, c.link.port, e));
@@ -169,13 +170,24 @@ class Simulation::Loading final : public rt::Task {
     SimState s;
     s.pilot_stick = sim_.pilot_trim_.stick;
     sim_.state_.read(s);
-    // The spring centre: where the AFCS parallel-trim actuators put the stick.
-    // With back-driven sticks that is the trim position itself; with
-    // spring-centred ones (additive trim) the pilot's stick plus the trim.
+    // The spring centre. With back-driven sticks: the AFCS parallel trim
+    // (which follows the stick while the force-trim release is held). With
+    // spring-centred ones (additive trim): while the automatic pilot flies,
+    // its stick plus the trim (the loader shows what it does); while a human
+    // flies (the loader's or the rig's sticks fly the aircraft), the stick's
+    // own centre, the trim position of the start, moved to the stick while
+    // the cyclic's force-trim release is held.
     const bool backdriven = sim_.setup_.afcs.backdriven_sticks;
+    const bool human = s.human_in_control || !sim_.setup_.scenario.autopilot;
+    hal::InceptorSample pilot_in;
+    const bool release = human && sim_.read_inceptors(pilot_in) && pilot_in.buttons_state == hal::ChannelState::kValid &&
+                         pilot_in.pressed(hal::Button::kTrimRelease);
     hal::LoaderCommand cmd;
+    std::array<double, hal::kLoaderAxes> centre_norm{};
     for (std::size_t i = 0; i < hal::kLoaderAxes; ++i) {
-      const double trim_norm = backdriven ? ao.trim[i] : s.pilot_stick[i] + ao.trim[i];
+      if (release && i < 2) centre_[i] = s.pilot_stick[i];
+      const double trim_norm = backdriven ? ao.trim[i] : (human ? centre_[i] : s.pilot_stick[i] + ao.trim[i]);
+      centre_norm[i] = trim_norm;
       const loading::AxisParams& a = cfg_.params.axes[i];
       hal::LoaderAxisCommand& ax = cmd.axis[i];
       report_.trim_command_m[i] = source_.to_metres(i, trim_norm);
@@ -195,7 +207,20 @@ class Simulation::Loading final : public rt::Task {
     source_.poll(out, now);
     hub_.merge(0, out, now);
     hub_.update(now);
-    sim_.loader_inceptor_.publish(hub_.sample());
+    // An axis flies only once the loader has brought its stick to the spring
+    // centre (within 2% of its travel): until then it reads as waiting, so
+    // the aircraft keeps its trim while the loader moves from where it was.
+    hal::InceptorSample sample = hub_.sample();
+    for (std::size_t i = 0; i < hal::kLoaderAxes; ++i) {
+      hal::AxisChannel& ch = sample.axes[i];
+      if (!aligned_[i] && ch.state == hal::ChannelState::kValid) {
+        const auto axis = static_cast<hal::Axis>(i);
+        const double travel = hal::axis_max(axis) - hal::axis_min(axis);
+        aligned_[i] = std::abs(static_cast<double>(ch.value) - centre_norm[i]) <= 0.02 * travel;
+      }
+      if (!aligned_[i] && ch.state != hal::ChannelState::kNoSource) ch.state = hal::ChannelState::kWaiting;
+    }
+    sim_.loader_inceptor_.publish(sample);
 
     ++r.steps;
     r.reports = source_.reports();
@@ -227,6 +252,8 @@ class Simulation::Loading final : public rt::Task {
   hal::LoaderInceptorSource source_;
   hal::InceptorHub hub_;
   LoadingReport report_{};
+  std::array<double, hal::kLoaderAxes> centre_{};  // spring centre of the sticks (additive trim, human flying)
+  std::array<bool, hal::kLoaderAxes> aligned_{};   // the loader has reached the spring centre once
 };
 
 // -------------------------------------------------------------- simulation
@@ -235,7 +262,24 @@ void Simulation::RigTaskDeleter::operator()(Loading* l) const noexcept { delete 
 
 void Simulation::make_rig_tasks() {
   if (setup_.motion) motion_.reset(new Motion(*this, *setup_.motion, setup_.dt_s));
-  if (setup_.loading) loading_.reset(new Loading(*this, *setup_.loading, setup_.dt_s));
+  if (setup_.loading) {
+    loading_.reset(new Loading(*this, *setup_.loading, setup_.dt_s));
+    // After the rig's devices; the loader is a pilot's hand on a stick.
+    loader_device_ = static_cast<std::uint8_t>(std::min<std::size_t>(setup_.inceptor_sources, 31));
+    setup_.human_sources |= 1U << loader_device_;
+  }
+}
+
+bool Simulation::read_inceptors(hal::InceptorSample& is) const noexcept {
+  bool have = setup_.inceptors != nullptr && setup_.inceptors->read(is) != 0;
+  if (loading_) {
+    hal::InceptorSample loader;
+    if (loader_inceptor_.read(loader) != 0) {
+      hal::fill_missing(is, loader, loader_device_);
+      have = true;
+    }
+  }
+  return have;
 }
 
 void Simulation::append_rig_tasks(std::vector<rt::TaskSpec>& table) const {

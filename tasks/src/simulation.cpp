@@ -74,7 +74,7 @@ class Simulation::Dynamics final : public rt::Task {
     po.stick = sim_.pilot_trim_.stick;
     sim_.pilot_out_.read(po);
     hal::InceptorSample is;
-    const bool have_inceptors = sim_.setup_.inceptors != nullptr && sim_.setup_.inceptors->read(is) != 0;
+    const bool have_inceptors = sim_.read_inceptors(is);
     const std::int64_t read_ns = real_clock ? rt::monotonic_now() : 0;
     const std::int64_t cpu0_ns = real_clock ? rt::thread_cpu_now() : 0;
     std::int64_t rx_ns = read_ns;  // the automatic pilot's sample is read as it is made
@@ -192,7 +192,7 @@ class Simulation::Dynamics final : public rt::Task {
     for (std::size_t d = 0; d < age_.size(); ++d) {
       if (newest[d] > 0) age_[d].add(read_ns - newest[d]);
     }
-    if (is.seq != last_sample_seq_ && is.t_kernel_ns > 0) {
+    if (is.seq != last_sample_seq_ && is.t_kernel_ns > 0 && age_first_) {
       last_sample_seq_ = is.seq;
       age_first_->add(read_ns - is.t_kernel_ns);
     }
@@ -437,15 +437,25 @@ class Simulation::Sas final : public rt::Task {
     sen.weight_on_wheels = s.legs_on_deck > 0;
     afcs::PilotInput pin;
     pin.stick = po.stick;
-    // After a takeover the stick is the human's, as the dynamics step flew it.
-    if (s.human_in_control) pin.stick = s.pilot_stick;
     afcs::ModeRequest modes = sim_.setup_.afcs_modes;
-    // Inceptor fail-safe "hold_attitude": the last controls are held (dynamics)
-    // and the AFCS holds the attitude while it lasts.
+    // A human flies (the automatic pilot is off, or was taken over): the AFCS
+    // sees the stick as the dynamics step flew it, and the cyclic's
+    // force-trim release and 4-way beep trim from the rig or the loader.
+    const bool human = s.human_in_control || !sim_.setup_.scenario.autopilot;
+    if (human) pin.stick = s.pilot_stick;
     hal::InceptorSample is;
-    if (!sim_.setup_.scenario.autopilot && sim_.setup_.inceptors != nullptr && sim_.setup_.inceptors->read(is) != 0 &&
-        is.failsafe == hal::FailSafe::kHoldAttitude) {
-      modes.attitude_hold = true;
+    if (human && sim_.read_inceptors(is)) {
+      if (is.buttons_state == hal::ChannelState::kValid) {
+        using hal::Button;
+        pin.trim_release = is.pressed(Button::kTrimRelease);
+        const auto dir = [&](Button plus, Button minus) {
+          return static_cast<std::int8_t>(static_cast<int>(is.pressed(plus)) - static_cast<int>(is.pressed(minus)));
+        };
+        pin.beep = {dir(Button::kBeepTrimFwd, Button::kBeepTrimAft), dir(Button::kBeepTrimRight, Button::kBeepTrimLeft)};
+      }
+      // Inceptor fail-safe "hold_attitude": the last controls are held
+      // (dynamics) and the AFCS holds the attitude while it lasts.
+      if (is.failsafe == hal::FailSafe::kHoldAttitude) modes.attitude_hold = true;
     }
     const afcs::Output o = afcs::step(sim_.setup_.afcs, st_, modes, pin, sen, ctx.period_s);
     AfcsOut ao;

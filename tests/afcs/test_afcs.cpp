@@ -181,3 +181,35 @@ TEST(Afcs, NonFiniteSensorsDropTheModes) {
   EXPECT_FALSE(o.sas);
   for (double c : o.control) EXPECT_TRUE(std::isfinite(c));
 }
+
+TEST(Afcs, ForceTrimReleaseMovesTheBackdrivenTrimToTheStick) {
+  // With back-driven sticks the parallel trim is where the loader holds the
+  // stick: held trim release makes it follow the stick at once (no rate
+  // limit), and it stays there after the release; without the button it
+  // does not move, and beep trim moves it at the beep rate.
+  Params p;
+  p.backdriven_sticks = true;
+  PilotInput pilot;
+  pilot.stick = {0.10, -0.05, 0.55, 0.02};
+  Sensors s;
+  s.airspeed_mps = 40.0;
+  State st = initial_state(p, pilot, s);
+  ModeRequest m;
+  const double dt = 0.0208;
+  pilot.stick[kLon] = 0.30;
+  pilot.stick[kLat] = 0.20;
+  step(p, st, m, pilot, s, dt);
+  EXPECT_DOUBLE_EQ(st.trim[kLon], 0.10) << "no release, no beep: the trim stays";
+  pilot.trim_release = true;
+  step(p, st, m, pilot, s, dt);
+  EXPECT_DOUBLE_EQ(st.trim[kLon], 0.30);
+  EXPECT_DOUBLE_EQ(st.trim[kLat], 0.20);
+  EXPECT_DOUBLE_EQ(st.trim[kCollective], 0.55) << "the cyclic's button leaves the collective";
+  pilot.trim_release = false;
+  pilot.stick[kLon] = 0.35;
+  step(p, st, m, pilot, s, dt);
+  EXPECT_DOUBLE_EQ(st.trim[kLon], 0.30);
+  pilot.beep = {1, 0};
+  for (int i = 0; i < 48; ++i) step(p, st, m, pilot, s, dt);
+  EXPECT_NEAR(st.trim[kLon], 0.30 + p.limits.beep_rate_per_s * 48 * dt, 1e-9);
+}

@@ -189,5 +189,61 @@ TEST(Hub, MergeAndUpdateDoNotAllocate) {
   EXPECT_EQ(scope.allocations(), 0U);
 }
 
+// The control loader's sample completes the rig's: the axes the rig has no
+// device for, the union of the valid button sets, and its fail-safe only when
+// it filled an axis.
+TEST(FillMissing, LoaderCompletesTheRig) {
+  InceptorSample rig;
+  rig.seq = 10;
+  rig.axis(Axis::kPedals) = AxisChannel{0.25f, ChannelState::kValid, 0, 0, 5, 100};
+  rig.buttons = button_bit(Button::kAfcsDisengage);
+  rig.buttons_state = ChannelState::kValid;
+  rig.t_kernel_ns = 100;
+  InceptorSample loader;
+  loader.seq = 7;
+  for (std::size_t a = 0; a < kAxisCount; ++a) loader.axes[a] = AxisChannel{0.5f, ChannelState::kStale, 0, 0, 3, 200};
+  loader.buttons = button_bit(Button::kTrimRelease) | button_bit(Button::kBeepTrimFwd);
+  loader.buttons_state = ChannelState::kValid;
+  loader.failsafe = FailSafe::kHoldAttitude;
+  loader.status = kStatusCaution;
+  loader.t_kernel_ns = 200;
+  InceptorSample m = rig;
+  {
+    rt::alloc_counter::Scope scope;
+    fill_missing(m, loader, 3);
+    EXPECT_EQ(scope.allocations(), 0U);
+  }
+  // The rig's pedals stay; the three other axes are the loader's, device 3.
+  EXPECT_EQ(m.axis(Axis::kPedals).value, 0.25f);
+  EXPECT_EQ(m.axis(Axis::kPedals).device, 0);
+  for (const Axis a : {Axis::kCyclicX, Axis::kCyclicY, Axis::kCollective}) {
+    EXPECT_EQ(m.axis(a).value, 0.5f);
+    EXPECT_EQ(m.axis(a).state, ChannelState::kStale);
+    EXPECT_EQ(m.axis(a).device, 3);
+  }
+  EXPECT_TRUE(m.pressed(Button::kAfcsDisengage));
+  EXPECT_TRUE(m.pressed(Button::kTrimRelease));
+  EXPECT_TRUE(m.pressed(Button::kBeepTrimFwd));
+  EXPECT_EQ(m.buttons_state, ChannelState::kValid);
+  EXPECT_EQ(m.failsafe, FailSafe::kHoldAttitude);
+  EXPECT_EQ(m.status, static_cast<std::uint32_t>(kStatusCaution));
+  EXPECT_EQ(m.t_kernel_ns, 200);
+  EXPECT_EQ(m.seq, 17U);
+
+  // A rig with every axis keeps them, and a failing loader's fail-safe does not apply.
+  InceptorSample full = rig;
+  for (std::size_t a = 0; a < kAxisCount; ++a) full.axes[a] = AxisChannel{-0.1f, ChannelState::kValid, 1, 0, 9, 50};
+  fill_missing(full, loader, 3);
+  for (std::size_t a = 0; a < kAxisCount; ++a) EXPECT_EQ(full.axes[a].device, 1);
+  EXPECT_EQ(full.failsafe, FailSafe::kNone);
+  // Buttons of a set that is not valid do not count; the better state wins.
+  InceptorSample stale_buttons = loader;
+  stale_buttons.buttons_state = ChannelState::kStale;
+  InceptorSample none;
+  fill_missing(none, stale_buttons, 3);
+  EXPECT_EQ(none.buttons, 0U);
+  EXPECT_EQ(none.buttons_state, ChannelState::kStale);
+}
+
 }  // namespace
 }  // namespace hsim::hal

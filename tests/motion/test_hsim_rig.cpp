@@ -12,6 +12,8 @@
 //  - SIGTERM: hsim parks the platform softly itself (the rig sees the host go
 //    through Parking and is at park before the datagrams stop), then writes
 //    its report with the motion and loading tasks in it.
+//  - The loader's sticks fly the aircraft when no other inceptor drives an
+//    axis, and its beep-trim button reaches the AFCS.
 // Timeouts are generous (a loaded 2-core CI machine); the only timing bounds
 // asserted are the ones above, measured by the rig.
 #include <gtest/gtest.h>
@@ -25,6 +27,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -107,14 +110,16 @@ struct Rig {
   pid_t rig_pid = -1, hsim_pid = -1;
   json start;
 
-  explicit Rig(const std::string& name) {
+  explicit Rig(const std::string& name, const std::vector<std::string>& rig_args = {}) {
     dir = ::testing::TempDir() + "hsim_rig_" + name + "_" + std::to_string(getpid());
     std::filesystem::create_directories(dir);
     log_path = dir + "/rig_sim.jsonl";
     rig_path = dir + "/rig.toml";
     report_dir = dir + "/report";
     hsim_out = dir + "/hsim.out";
-    rig_pid = spawn({RIG_SIM_PATH, "--motion-port", "0", "--loader-port", "0", "--log", log_path}, dir + "/rig_sim.out");
+    std::vector<std::string> args{RIG_SIM_PATH, "--motion-port", "0", "--loader-port", "0", "--log", log_path};
+    args.insert(args.end(), rig_args.begin(), rig_args.end());
+    rig_pid = spawn(args, dir + "/rig_sim.out");
     for (int i = 0; i < 1000 && start.is_null(); ++i) {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
       for (const auto& j : read_log(log_path))
@@ -124,7 +129,7 @@ struct Rig {
 
   // The rig file hsim runs with: the motion platform and the loader at the
   // rig-sim's ports, a short engage so the test does not wait 5 s.
-  void start_hsim() {
+  void start_hsim(const std::vector<std::string>& extra = {}) {
     std::ofstream(rig_path) << "# written by test_hsim_rig\n"
                                "[motion]\n"
                                "[motion.safety]\n"
@@ -135,8 +140,9 @@ struct Rig {
                                "[loading.link]\n"
                                "host = \"127.0.0.1\"\n"
                                "port = " << start["loader_port"].get<int>() << "\n";
-    hsim_pid = spawn({HSIM_PATH, "run", "--realtime", "--rig", rig_path, "--report", report_dir, "--quiet", "--no-plots"},
-                     hsim_out);
+    std::vector<std::string> args{HSIM_PATH, "run", "--realtime", "--rig", rig_path, "--report", report_dir, "--quiet", "--no-plots"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    hsim_pid = spawn(args, hsim_out);
   }
 
   // The rig's log once the host says Engaged (or nullopt after the timeout).
@@ -338,4 +344,77 @@ TEST(HsimDrivesRig, LostLoaderMarksTheInceptorStaleOnTheHostSide) {
   std::printf("rig-sim killed: loader link %s, %d stale transitions, %d motion send errors\n",
               s["loading"]["link_fresh"].get<bool>() ? "fresh" : "lost", s["loading"]["stale_transitions"].get<int>(),
               s["motion"]["send_errors"].get<int>());
+}
+
+namespace {
+
+// A column of hsim's history.csv by name, with the time column.
+struct History {
+  std::vector<double> t, v;
+};
+History history_column(const std::string& path, const std::string& name) {
+  std::ifstream f(path);
+  std::string line;
+  std::getline(f, line);
+  std::vector<std::string> head;
+  for (std::size_t a = 0, b; a <= line.size(); a = b + 1) {
+    b = line.find(',', a);
+    if (b == std::string::npos) b = line.size();
+    head.push_back(line.substr(a, b - a));
+  }
+  const auto col = static_cast<std::size_t>(std::find(head.begin(), head.end(), name) - head.begin());
+  History h;
+  while (std::getline(f, line)) {
+    std::vector<double> cells;
+    for (std::size_t a = 0, b; a <= line.size(); a = b + 1) {
+      b = line.find(',', a);
+      if (b == std::string::npos) b = line.size();
+      cells.push_back(std::atof(line.substr(a, b - a).c_str()));
+    }
+    if (col < cells.size()) {
+      h.t.push_back(cells[0]);
+      h.v.push_back(cells[col]);
+    }
+  }
+  return h;
+}
+
+}  // namespace
+
+TEST(HsimDrivesRig, LoaderSticksFlyTheAircraftAndItsBeepTrimReachesTheAfcs) {
+  // Hands on the loaded cyclic, the automatic pilot off: rig-sim's pilot
+  // pushes the cyclic forward with 10 N and holds beep trim forward from 3 s
+  // after the host's first packet. Until then the aircraft holds its trim
+  // (the loader first brings the sticks to the trim position); then the
+  // stick hsim flies is the loader's deflected stick, the nose goes down,
+  // and the AFCS trim runs forward at the beep rate (0.05 per second).
+  Rig rig("loader_flies", {"--pilot-force-N", "10", "0", "0", "0", "--pilot-buttons", "2", "--pilot-from-s", "3"});
+  ASSERT_FALSE(rig.start.is_null()) << "rig-sim did not start";
+  rig.start_hsim({"--set", "mission.autopilot=false", "--duration-s", "7"});
+  int st = 0;
+  ASSERT_TRUE(wait_exit(rig.hsim_pid, 180.0, st)) << "hsim did not finish its 7 s run";
+  rig.hsim_pid = -1;
+  ASSERT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << slurp(rig.hsim_out);
+  const std::string csv = rig.report_dir + "/history.csv";
+  const History stick = history_column(csv, "pilot_lon"), trim = history_column(csv, "trim_lon"),
+                q = history_column(csv, "q_degps");
+  ASSERT_GT(stick.t.size(), 100U);
+  const double trim_stick = stick.v.front();
+  double worst_hold = 0.0, deflected = 0.0, q_min = 0.0;
+  std::optional<double> trim_at_4, trim_at_6;
+  for (std::size_t i = 0; i < stick.t.size(); ++i) {
+    const double t = stick.t[i];
+    if (t > 0.5 && t < 2.5) worst_hold = std::max(worst_hold, std::abs(stick.v[i] - trim_stick));
+    if (t > 4.5) deflected = std::max(deflected, stick.v[i] - trim_stick);
+    if (t > 4.0) q_min = std::min(q_min, q.v[i]);
+    if (!trim_at_4 && trim.t[i] >= 4.0) trim_at_4 = trim.v[i];
+    if (!trim_at_6 && trim.t[i] >= 6.0) trim_at_6 = trim.v[i];
+  }
+  EXPECT_LT(worst_hold, 0.01) << "before the pilot's push the loader holds the trim stick";
+  EXPECT_GT(deflected, 0.1) << "the loader's deflected stick flies the aircraft";
+  EXPECT_LT(q_min, -2.0) << "forward stick: nose-down pitch rate (deg/s)";
+  ASSERT_TRUE(trim_at_4 && trim_at_6);
+  EXPECT_NEAR(*trim_at_6 - *trim_at_4, 0.05 * 2.0, 0.01) << "beep trim forward at 0.05 per second";
+  std::printf("loader flies: hold error %.4f, deflection %.3f, min q %.1f deg/s, beep trim %.4f in 2 s\n", worst_hold,
+              deflected, q_min, *trim_at_6 - *trim_at_4);
 }

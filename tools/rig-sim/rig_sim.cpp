@@ -21,6 +21,7 @@
 #include <cstdio>
 #include <ctime>
 #include <string>
+#include <vector>
 
 #include "config/motion_config.hpp"
 #include "config/toml_reader.hpp"
@@ -82,6 +83,15 @@ int main(int argc, char** argv) {
   app.add_option("--duration-s", duration_s, "stop after this long (0 = until SIGINT/SIGTERM)");
   app.add_option("--loss-policy", policy, "loader link loss: hold-then-passive or passive");
   app.add_option("--hold-s", hold_s, "loader: hold time before going passive");
+  // A pilot's hand on the loaded controls (to exercise the host's inceptor path).
+  std::vector<double> pilot_force{0.0, 0.0, 0.0, 0.0};
+  double pilot_from_s = 0.0;
+  std::uint32_t pilot_buttons = 0;
+  app.add_option("--pilot-force-N", pilot_force, "loader: the pilot's force on each axis (lon, lat, collective, pedals), N")
+      ->expected(4);
+  app.add_option("--pilot-buttons", pilot_buttons,
+                 "loader: report buttons held by the pilot (bit 0 trim release, 1-4 beep fwd/aft/left/right)");
+  app.add_option("--pilot-from-s", pilot_from_s, "loader: the pilot's force and buttons start this long after the first host packet");
   CLI11_PARSE(app, argc, argv);
 
   hsim::motion::MotionParams mp = hsim::motion::default_motion_params();
@@ -141,7 +151,7 @@ int main(int argc, char** argv) {
   bool loader_host_known = false, loader_holding = false, loader_passive = false;
   sockaddr_in loader_host{};
   std::uint32_t loader_ack = 0, report_seq = 0;
-  std::int64_t loader_lost_ns = 0, last_report_ns = 0;
+  std::int64_t loader_lost_ns = 0, last_report_ns = 0, loader_first_ns = 0;
 
   line(fmt::format(R"({{"type":"start","t_ns":{},"motion_port":{},"loader_port":{},"min_length_m":{:.7f},"max_length_m":{:.7f},"v_max_mps":{},"a_max_mps2":{},"park_length_m":{:.7f},"timeout_ms":{},"rate_hz":{}}})",
                    now_ns(), motion_sock.local_port(), loader_sock.local_port(), lim.lo, lim.hi, lim.v_max, lim.a_max,
@@ -248,6 +258,7 @@ int main(int argc, char** argv) {
         continue;
       }
       loader_host = from;
+      if (!loader_host_known) loader_first_ns = t;
       loader_host_known = true;
       if (loader_holding) {
         loader_holding = false;
@@ -266,8 +277,10 @@ int main(int argc, char** argv) {
       loader_passive = true;
       line(fmt::format(R"({{"type":"event","t_ns":{},"event":"loader_passive"}})", t));
     }
+    const bool pilot_on = loader_host_known && static_cast<double>(t - loader_first_ns) * 1e-9 >= pilot_from_s;
     for (std::size_t i = 0; i < hsim::loading::kAxisCount; ++i) {
       auto& in = feel_in[i];
+      in.pilot_force_N = pilot_on ? pilot_force[i] : 0.0;
       in.passive = loader_passive;
       in.afcs_trim_position_valid = loader_link.ever_seen() && !loader_holding;
       in.afcs_trim_position_m = host_trim[i];
@@ -281,6 +294,7 @@ int main(int argc, char** argv) {
       r.ack_seq = loader_ack;
       r.time_ns = t;
       r.status = (loader_holding ? hsim::hal::kLoaderStatusHolding : 0u) | (loader_passive ? hsim::hal::kLoaderStatusPassive : 0u);
+      r.buttons = pilot_on ? pilot_buttons : 0u;
       for (std::size_t i = 0; i < hsim::loading::kAxisCount; ++i) {
         r.axis[i].position_m = static_cast<float>(fo[i].position_m);
         r.axis[i].velocity_mps = static_cast<float>(fo[i].velocity_mps);

@@ -121,4 +121,14 @@ struct InceptorSample {
 };
 static_assert(std::is_trivially_copyable_v<InceptorSample>);
 
+// Completes `into` (the rig's sample) with a second source's sample `from`
+// (the control loader's): every axis the rig has no device for
+// (kNoSource) takes `from`'s channel, its device renumbered `device`; the
+// buttons are the union of the two sets whose state is valid (the better of
+// the two states); the fail-safe is the rig's, or else `from`'s when it
+// filled an axis; the status
+// bits are or-ed, the newest kernel time kept, and seq = into.seq + from.seq,
+// so a new sample of either source gives a new number. Allocation-free.
+void fill_missing(InceptorSample& into, const InceptorSample& from, std::uint8_t device) noexcept;
+
 }  // namespace hsim::hal

@@ -167,6 +167,14 @@ Output step(const Params& p, State& st, const ModeRequest& modes, const PilotInp
     }
     const double lo = p.backdriven_sticks ? lim.trim_min[ax] : -1.0;
     const double hi = p.backdriven_sticks ? lim.trim_max[ax] : 1.0;
+    if (p.backdriven_sticks && pilot.trim_release && (ax == kLon || ax == kLat)) {
+      // Cyclic force-trim release with back-driven sticks: the trim point
+      // (the loader's spring centre) follows the stick while it is held, so
+      // the stick stays where the pilot lets go of the button.
+      if (hold) st.series[ax] += st.trim[ax] - clamp(pilot.stick[ax], lo, hi);
+      st.trim[ax] = clamp(pilot.stick[ax], lo, hi);
+      continue;
+    }
     const double moved = rate_limit(st.trim[ax], clamp(target_trim, lo, hi), lim.trim_rate_per_s[ax], dt_s);
     // Whatever the trim moved is taken off the series command: the sum is
     // unchanged, so trim follow-up itself causes no transient.

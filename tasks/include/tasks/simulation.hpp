@@ -182,6 +182,11 @@ class Simulation {
     void operator()(Loading* l) const noexcept;
   };
   void make_rig_tasks();
+  // The rig's inceptor sample, completed with the control loader's: the
+  // loader's stick positions fly the axes the rig has no device for, and its
+  // trim-release and beep buttons count with the rig's (hal::fill_missing).
+  // False while neither has published.
+  bool read_inceptors(hal::InceptorSample& is) const noexcept;
   void append_rig_tasks(std::vector<rt::TaskSpec>& table) const;
   void append_rig_tasks(std::vector<rt::Task*>& list);
 
@@ -198,6 +203,7 @@ class Simulation {
   rt::Latest<MotionReport> motion_report_;
   rt::Latest<LoadingReport> loading_report_;
   rt::Latest<hal::InceptorSample> loader_inceptor_;
+  std::uint8_t loader_device_ = 0xff;  // the loader's device number in the merged sample (a human source)
   Recorder<HistoryRow, 4096> recorder_;
   std::unique_ptr<Dynamics> dynamics_;
   std::unique_ptr<Sas> sas_;
