@@ -145,8 +145,8 @@ class Simulation::Loading final : public rt::Task {
         divisor_(divisor_for(c.link.rate_hz, tick_s)),
         source_(travel(c), static_cast<std::int64_t>(std::llround(c.link.timeout_s * 1e9))),
         // The loader reports at least every 20 ms (docs/control-loading.md).
-        hub_(hal::LoaderInceptorSource::rig_spec(20.0, 50.0, 500.0)) {
-    for (std::size_t i = 0; i < hal::kLoaderAxes; ++i) centre_[i] = sim.pilot_trim_.stick[i];
+        hub_(hal::LoaderInceptorSource::rig_spec(20.0, 50.0, 500.0)),
+        centre_(sim.pilot_trim_.stick) {
     if (!sim.setup_.rig_links) return;
     if (std::string e = source_.open(c.link.host, c.link.port); !e.empty()) {
       throw std::runtime_error(fmt::format("control loader at {}:{}: {}", c.link.host, c.link.port, e));
@@ -178,7 +178,7 @@ class Simulation::Loading final : public rt::Task {
     // own centre, the trim position of the start, moved to the stick while
     // the cyclic's force-trim release is held.
     const bool backdriven = sim_.setup_.afcs.backdriven_sticks;
-    const bool human = s.human_in_control || !sim_.setup_.scenario.autopilot;
+    const bool human = sim_.human_flies(s);
     hal::InceptorSample pilot_in;
     const bool release = human && sim_.read_inceptors(pilot_in) && pilot_in.buttons_state == hal::ChannelState::kValid &&
                          pilot_in.pressed(hal::Button::kTrimRelease);

@@ -441,7 +441,7 @@ class Simulation::Sas final : public rt::Task {
     // A human flies (the automatic pilot is off, or was taken over): the AFCS
     // sees the stick as the dynamics step flew it, and the cyclic's
     // force-trim release and 4-way beep trim from the rig or the loader.
-    const bool human = s.human_in_control || !sim_.setup_.scenario.autopilot;
+    const bool human = sim_.human_flies(s);
     if (human) pin.stick = s.pilot_stick;
     hal::InceptorSample is;
     if (human && sim_.read_inceptors(is)) {

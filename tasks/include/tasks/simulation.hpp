@@ -187,6 +187,8 @@ class Simulation {
   // trim-release and beep buttons count with the rig's (hal::fill_missing).
   // False while neither has published.
   bool read_inceptors(hal::InceptorSample& is) const noexcept;
+  // A human flies: the automatic pilot is off, or was taken over (as of `s`).
+  bool human_flies(const SimState& s) const noexcept { return s.human_in_control || !setup_.scenario.autopilot; }
   void append_rig_tasks(std::vector<rt::TaskSpec>& table) const;
   void append_rig_tasks(std::vector<rt::Task*>& list);
 
