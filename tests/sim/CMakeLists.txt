@@ -11,3 +11,8 @@ hsim_test(test_sim LABEL integration SOURCES test_closed_loop.cpp test_inceptor_
 add_test(NAME sim.human_takes_over_through_udp
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_takeover.py $<TARGET_FILE:hsim>)
 set_tests_properties(sim.human_takes_over_through_udp PROPERTIES LABELS integration TIMEOUT 240 RUN_SERIAL TRUE)
+# Behaviour lock: the four missions (and the rig tasks, and the automatic pilot off) give the
+# recorded history.csv and summary.json bit for bit (check_behaviour.py says how to re-record).
+add_test(NAME sim.behaviour_unchanged
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_behaviour.py $<TARGET_FILE:hsim>)
+set_tests_properties(sim.behaviour_unchanged PROPERTIES LABELS integration TIMEOUT 600)

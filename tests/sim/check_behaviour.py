@@ -1,0 +1,103 @@
+"""Behaviour lock: each of the four missions of the paper (and a run with the rig tasks, and one
+with the automatic pilot off) flown with `hsim run --fast` for a fixed seed gives the same
+history.csv and the same summary.json, minus the fields that measure the machine rather than the
+simulation (CPU and wall time, the executive's timing figures, the latency measured on the real
+clock, the report directory), as a recorded SHA-256.
+
+The hashes were recorded before tasks/ and app/ were restructured (one data path, thin tasks): a
+change that moves code must not move a single digit. A change that is meant to change behaviour
+records new hashes with `check_behaviour.py HSIM --record` and says why in its commit.
+
+Usage: check_behaviour.py HSIM [--record]"""
+import hashlib
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
+
+# name: hsim run arguments (after `run --fast --json --no-plots --report DIR`)
+CASES = {
+    "port-quarter-12kt": ["--scenario", "config/scenarios/port-quarter-12kt.toml", "--seed", "1"],
+    "port-quarter-anchor": ["--scenario", "config/scenarios/port-quarter-anchor.toml", "--seed", "1"],
+    "stern-12kt": ["--scenario", "config/scenarios/stern-12kt.toml", "--seed", "1"],
+    "stern-anchor": ["--scenario", "config/scenarios/stern-anchor.toml", "--seed", "1"],
+    # Motion platform and control loader tasks in the table (their links closed on the virtual clock).
+    "rig-tasks": ["--seed", "2", "--rig", "config/rig/rig-sim.toml"],
+    # Hands off at the trim position: the path where no automatic pilot flies.
+    "autopilot-off": ["--seed", "3", "--set", "mission.autopilot=false", "--duration-s", "15"],
+}
+
+# Recorded with --record (see the module text): history.csv, summary.json (filtered).
+EXPECTED = {
+    "port-quarter-12kt": ("f5abbc0cb400652e2b839b1e289c28e84590d6e21cd96ec645c122dcc8c1e8d6",
+                          "3314ed9604d205c09b7bb21fd67856e14e3b9028671c85cd15b14f8eea2352fc"),
+    "port-quarter-anchor": ("b11773865f00c4ba41f02298ac348348ece141d4f6a1917dcb8a4b55528dbdd7",
+                            "fc7453b00148d485d3e6a968536f04596123b074121cb7e2f3e195ba22f6c39a"),
+    "stern-12kt": ("7d45896d4b0caaf490f03d9af57e371e1546523fc22b303150d8efac70ebd807",
+                   "a1eadfded54cd6d62494f95ec42aada260bf8d2bcda965da6c8f2e99c219789b"),
+    "stern-anchor": ("eecc3ad3885a334fc5968e5b29ac42868d9c235090d369799d15ce8882334963",
+                     "6a168594c279a976d2ad58421817f8fc5eb63feec6dbb415e1b8086dfddd0aea"),
+    "rig-tasks": ("84e16871c66d39f0774fc01852cb1180bc6f52d9ea8686086396f0d5aa468548",
+                  "20d4c93ee92ab7b6efa32303d6322085ec0f6c2e1145d8d1159f3adc00abd77d"),
+    "autopilot-off": ("e7e373aa7736d63b216cc2159b63e767ec6a239a158e7776afca9a12d3a70ab8",
+                      "0f00d917b090cb94176c6359ef6457c7ff98a45b720dcdf661e2268550257cc6"),
+}
+
+
+def executive_schedule(exec_json):
+    """The schedule as the executive ran it: what does not depend on the machine's timing."""
+    keep = ("name", "divisor", "offset", "budget_us", "priority", "overrun_policy", "releases")
+    return {"tick_us": exec_json["tick_us"], "clock": exec_json["clock"],
+            "tasks": [{k: t[k] for k in keep} for t in exec_json["tasks"]]}
+
+
+def filtered_summary(s):
+    s = dict(s)
+    for k in ("cpu", "report_dir", "scenario_file", "latency"):
+        s.pop(k, None)
+    s["executive"] = executive_schedule(s["executive"])
+    return json.dumps(s, sort_keys=True, separators=(",", ":"))
+
+
+def run_case(hsim, args, tmp):
+    d = os.path.join(tmp, "report")
+    p = subprocess.run([hsim, "run", "--fast", "--json", "--no-plots", "--report", d] + args,
+                       capture_output=True, text=True, cwd=ROOT)
+    if p.returncode != 0:
+        sys.exit(f"hsim run {' '.join(args)} failed ({p.returncode}):\n{p.stderr}")
+    with open(os.path.join(d, "history.csv"), "rb") as f:
+        history = hashlib.sha256(f.read()).hexdigest()
+    with open(os.path.join(d, "summary.json")) as f:
+        summary = hashlib.sha256(filtered_summary(json.load(f)).encode()).hexdigest()
+    return history, summary
+
+
+def main():
+    hsim = sys.argv[1]
+    record = "--record" in sys.argv[2:]
+    got = {}
+    for name, args in CASES.items():
+        with tempfile.TemporaryDirectory() as tmp:
+            got[name] = run_case(hsim, args, tmp)
+        print(f"{name}: history {got[name][0][:16]}  summary {got[name][1][:16]}", flush=True)
+    if record:
+        print("EXPECTED = {")
+        for name, (h, s) in got.items():
+            print(f'    "{name}": ("{h}",\n' + " " * (len(name) + 8) + f'"{s}"),')
+        print("}")
+        return
+    bad = [n for n in CASES if EXPECTED.get(n) != got[n]]
+    for n in bad:
+        what = [w for w, e, g in zip(("history.csv", "summary.json"), EXPECTED.get(n, ("", "")), got[n]) if e != g]
+        print(f"CHANGED {n}: {', '.join(what)} differ from the recorded behaviour")
+    if bad:
+        sys.exit(1)
+    print("ok: behaviour unchanged in", len(CASES), "runs")
+
+
+if __name__ == "__main__":
+    main()
