@@ -10,9 +10,9 @@
 
 #include <fmt/format.h>
 
-#include "campaign.hpp"
+#include "campaign/campaign.hpp"
 #include "commands.hpp"
-#include "report.hpp"
+#include "run_report.hpp"
 
 namespace hsim::app {
 namespace {

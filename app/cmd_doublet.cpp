@@ -17,7 +17,7 @@
 #include "config/aircraft_config.hpp"
 #include "config/executive_config.hpp"
 #include "heli/manoeuvre.hpp"
-#include "plot.hpp"
+#include "gnuplot.hpp"
 
 namespace hsim::app {
 namespace {

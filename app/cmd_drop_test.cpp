@@ -18,7 +18,7 @@
 #include "config/executive_config.hpp"
 #include "config/toml_reader.hpp"
 #include "contact/contact_model.hpp"
-#include "plot.hpp"
+#include "gnuplot.hpp"
 
 namespace hsim::app {
 namespace {

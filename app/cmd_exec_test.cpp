@@ -26,7 +26,7 @@ namespace {
 
 // CPU cost of each synthetic task relative to --load-us (the dynamics cost).
 constexpr double kLoadShare[] = {1.0, 0.25, 0.5, 0.75};
-static_assert(std::size(kLoadShare) == tasks::kSimTasks.size());
+static_assert(std::size(kLoadShare) == tasks::flight_task_specs().size());
 
 class BusyTask final : public rt::Task {
  public:
@@ -72,23 +72,23 @@ void run_exec_test(const Options& o) {
   if (!o.rt.empty() && !rt::parse_rt_policy(o.rt, cfg.rt)) throw std::runtime_error("--rt must be off, try or require");
   if (o.cpu >= -1) cfg.cpu = o.cpu;
 
-  std::vector<rt::TaskSpec> table(tasks::kSimTasks.begin(), tasks::kSimTasks.end());
+  const auto specs = tasks::flight_task_specs();
   std::vector<std::unique_ptr<BusyTask>> jobs;
-  std::vector<rt::Task*> ptrs;
-  for (std::size_t i = 0; i < table.size(); ++i) {
+  std::vector<rt::ScheduledTask> table;
+  for (std::size_t i = 0; i < specs.size(); ++i) {
     const double cost_us = o.load_us * kLoadShare[i];
+    jobs.push_back(std::make_unique<BusyTask>(static_cast<rt::Nanos>(cost_us * 1e3)));
+    table.push_back({specs[i], jobs.back().get()});
     // Declare a budget with 25% margin over the synthetic cost, so the
     // schedulability check judges the load actually asked for.
-    table[i].budget_us = static_cast<std::uint32_t>(std::ceil(std::max(1.0, cost_us * 1.25)));
-    jobs.push_back(std::make_unique<BusyTask>(static_cast<rt::Nanos>(cost_us * 1e3)));
-    ptrs.push_back(jobs.back().get());
+    table.back().spec.budget_us = static_cast<std::uint32_t>(std::ceil(std::max(1.0, cost_us * 1.25)));
   }
   rt::ExecutiveOptions eo;
   eo.tick_ns = cfg.tick_ns();
   eo.rt_policy = cfg.rt;
   eo.cpu = cfg.cpu;
   eo.clock = o.virtual_clock ? rt::ClockKind::kVirtual : rt::ClockKind::kReal;
-  rt::Executive ex(table, ptrs, eo);
+  rt::Executive ex(table, eo);
   ex.set_monitor(&live_status, nullptr);
   ex.set_on_start(&warn_if_not_realtime, nullptr);
   const auto ticks = static_cast<std::uint64_t>(std::llround(o.duration_s * 1e9 / static_cast<double>(eo.tick_ns)));
@@ -96,7 +96,7 @@ void run_exec_test(const Options& o) {
   if (!o.json) {
     std::cout << fmt::format("hsim exec-test: {} tasks, tick {:.3f} ms, {:.1f} s, dynamics load {:.0f} us\n",
                              table.size(), static_cast<double>(eo.tick_ns) / 1e6, o.duration_s, o.load_us);
-    std::cout << rt::analyse(rt::analysis_tasks(table, eo.tick_ns)).explain();
+    std::cout << rt::analyse(rt::analysis_tasks(ex.table(), eo.tick_ns)).explain();
   }
   bool ok = false;
   {

@@ -18,7 +18,7 @@
 #include "config/toml_reader.hpp"
 #include "motion/motion_system.hpp"
 #include "motion/washout.hpp"
-#include "plot.hpp"
+#include "gnuplot.hpp"
 
 namespace hsim::app {
 namespace {

@@ -17,13 +17,14 @@
 
 #include "commands.hpp"
 #include "inceptor_run.hpp"
+#include "common/units.hpp"
 #include "config/scenario_config.hpp"
 #include "pilot/pilot.hpp"
-#include "report.hpp"
+#include "run_report.hpp"
 #include "rt/executive.hpp"
 #include "signals.hpp"
-#include "sim_setup.hpp"
-#include "visual_support.hpp"
+#include "load_setup.hpp"
+#include "visual_setup.hpp"
 #include "config/rig_config.hpp"
 
 namespace hsim::app {
@@ -130,7 +131,7 @@ void run(const Options& o) {
     setup.sim.inceptors = &inceptors->latest();
     setup.sim.inceptor_sources = inceptors->sources();
     // Devices a human holds (not scripts or replays) can take over from the automatic pilot.
-    for (std::size_t d = 0; d < rig.devices.size() && d < 32; ++d) {
+    for (std::size_t d = 0; d < rig.devices.size() && d < hal::kMaxDevices; ++d) {
       const hal::DeviceKind k = rig.devices[d].kind;
       if (k != hal::DeviceKind::kScripted && k != hal::DeviceKind::kReplayCandump && k != hal::DeviceKind::kReplayEvdev) {
         setup.sim.human_sources |= 1U << d;
@@ -140,17 +141,16 @@ void run(const Options& o) {
   tasks::Simulation sim(setup.sim);
   if (!o.json && !o.quiet) {
     std::cout << fmt::format(" {:.0f} kt, pitch {:.1f} deg, collective {:.2f}\n", setup.sim.scenario.ship_speed_kt + setup.sim.scenario.start_speed_kt,
-                             sim.trim().pitch_rad * 57.29578, sim.trim().pilot.collective);
+                             units::rad_to_deg(sim.trim().pitch_rad), sim.trim().pilot.collective);
   }
-  const auto table = sim.task_table();
-  const auto tasks = sim.tasks();
+  const auto schedule = sim.schedule();
   rt::ExecutiveOptions eo;
   eo.tick_ns = setup.executive.tick_ns();
   eo.rt_policy = setup.executive.rt;
   eo.cpu = setup.executive.cpu;
   eo.clock = fast ? rt::ClockKind::kVirtual : rt::ClockKind::kReal;
   eo.job_timing = o.job_timing == "wall" ? rt::JobTiming::kWall : rt::JobTiming::kThreadCpu;
-  rt::Executive ex(table, tasks, eo);
+  rt::Executive ex(schedule, eo);
   sim.attach(&ex);
   Live live{&sim, inceptors.get()};
   ex.set_monitor(&live_status, &live);

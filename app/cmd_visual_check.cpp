@@ -29,13 +29,13 @@
 #include "config/visual_config.hpp"
 #include "hal/visual_latency.hpp"
 #include "hal/visual_link.hpp"
-#include "plot.hpp"
+#include "gnuplot.hpp"
 #include "rt/executive.hpp"
 #include "rt/latest.hpp"
 #include "rt/report.hpp"
 #include "signals.hpp"
 #include "tasks/schedule.hpp"
-#include "visual_support.hpp"
+#include "visual_setup.hpp"
 
 namespace hsim::app {
 namespace {
@@ -198,18 +198,18 @@ void run_visual_check(const Options& o) {
 
   rt::Latest<Sample> samples;
   rt::Latest<DynState> state;
-  std::vector<rt::TaskSpec> table(tasks::kSimTasks.begin(), tasks::kSimTasks.end());
+  const auto specs = tasks::flight_task_specs();
   Dynamics dyn(samples, state, static_cast<rt::Nanos>(o.load_us * 1e3));
   Busy sas(static_cast<rt::Nanos>(o.load_us * 0.25e3));
   Visual vis(state, link, *monitor, to_origin(vcfg));
   Busy ap(static_cast<rt::Nanos>(o.load_us * 0.75e3));
-  std::vector<rt::Task*> jobs = {&dyn, &sas, &vis, &ap};
-  table[0].budget_us = static_cast<std::uint32_t>(std::ceil(o.load_us * 1.25 + 20));
+  std::vector<rt::ScheduledTask> table = {{specs[0], &dyn}, {specs[1], &sas}, {specs[2], &vis}, {specs[3], &ap}};
+  table[0].spec.budget_us = static_cast<std::uint32_t>(std::ceil(o.load_us * 1.25 + 20));
   rt::ExecutiveOptions eo;
   eo.tick_ns = dt;
   eo.rt_policy = ecfg.rt;
   eo.cpu = ecfg.cpu;
-  rt::Executive ex(table, jobs, eo);
+  rt::Executive ex(table, eo);
   const auto ticks = static_cast<std::uint64_t>(std::llround(o.duration_s * 1e9 / static_cast<double>(dt)));
   bool ok = false;
   {

@@ -9,9 +9,7 @@
 
 #include "config/executive_config.hpp"
 #include "config/toml_reader.hpp"
-#include "hal/evdev_source.hpp"
-#include "hal/hidraw_descriptor.hpp"
-#include "hal/udp_inceptor_source.hpp"
+#include "hal/rig_names.hpp"
 
 namespace hsim::config {
 

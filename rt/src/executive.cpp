@@ -24,8 +24,13 @@ struct Executive::Worker {
   std::atomic<bool> done{false};
 };
 
-Executive::Executive(std::span<const TaskSpec> table, std::span<Task* const> tasks, ExecutiveOptions options)
-    : table_(table.begin(), table.end()), tasks_(tasks.begin(), tasks.end()), options_(options) {
+Executive::Executive(std::span<const ScheduledTask> rows, ExecutiveOptions options) : options_(options) {
+  table_.reserve(rows.size());
+  tasks_.reserve(rows.size());
+  for (const ScheduledTask& r : rows) {
+    table_.push_back(r.spec);
+    tasks_.push_back(r.task);
+  }
   priority_.resize(table_.size());
   for (std::size_t i = 0; i < table_.size(); ++i) priority_[i] = priority_of(table_, i);
   order_.resize(table_.size());

@@ -55,19 +55,20 @@ struct Fixture {
   hsim::rt::Ring<State, 64> ring;
   Producer dyn;
   Consumer sas, visual, autopilot;
-  std::vector<hsim::rt::Task*> tasks;
+  std::vector<hsim::rt::ScheduledTask> rows;
   Fixture() {
     dyn.out = &state;
     dyn.log = &ring;
     sas.in = visual.in = autopilot.in = &state;
     visual.drain = &ring;
-    tasks = {&dyn, &sas, &visual, &autopilot};
+    const auto specs = hsim::tasks::flight_task_specs();
+    rows = {{specs[0], &dyn}, {specs[1], &sas}, {specs[2], &visual}, {specs[3], &autopilot}};
   }
 };
 
 void run_and_count(hsim::rt::ExecutiveOptions o) {
   Fixture f;
-  hsim::rt::Executive ex(hsim::tasks::kSimTasks, f.tasks, o);
+  hsim::rt::Executive ex(f.rows, o);
   hsim::rt::alloc_counter::reset();
   ASSERT_TRUE(ex.run(kClose + 10)) << ex.error();
   hsim::rt::alloc_counter::disarm();

@@ -36,10 +36,9 @@ hsim::rt::ExecutiveOptions options() {
 }  // namespace
 
 TEST(Overrun, RunLateDropsNoReleaseAndCountsEveryLateOne) {
-  constexpr TaskSpec table[] = {{"dynamics", 1, 0, 100, OverrunPolicy::kRunLate}};
   Overrunner task(1'000'000);
-  hsim::rt::Task* tasks[] = {&task};
-  hsim::rt::Executive ex(table, tasks, options());
+  const hsim::rt::ScheduledTask table[] = {{{"dynamics", 1, 0, 100, OverrunPolicy::kRunLate}, &task}};
+  hsim::rt::Executive ex(table, options());
   constexpr std::uint64_t kTicks = 200;
   ASSERT_TRUE(ex.run(kTicks)) << ex.error();
   const auto& s = ex.stats(0);
@@ -71,10 +70,9 @@ TEST(Overrun, RunLateDropsNoReleaseAndCountsEveryLateOne) {
 }
 
 TEST(Overrun, SkipToLatestSkipsAndCounts) {
-  constexpr TaskSpec table[] = {{"visual", 1, 0, 100, OverrunPolicy::kSkipToLatest}};
   Overrunner task(1'000'000);
-  hsim::rt::Task* tasks[] = {&task};
-  hsim::rt::Executive ex(table, tasks, options());
+  const hsim::rt::ScheduledTask table[] = {{{"visual", 1, 0, 100, OverrunPolicy::kSkipToLatest}, &task}};
+  hsim::rt::Executive ex(table, options());
   constexpr std::uint64_t kTicks = 200;
   ASSERT_TRUE(ex.run(kTicks)) << ex.error();
   const auto& s = ex.stats(0);
@@ -91,17 +89,16 @@ TEST(Overrun, SkipToLatestSkipsAndCounts) {
 
 TEST(Overrun, HigherPriorityTaskKeepsRunningWhileLowerOverruns) {
   // On one CPU the dynamics task (divisor 1) preempts an overrunning slow task.
-  constexpr TaskSpec table[] = {
-      {"dynamics", 1, 0, 100, OverrunPolicy::kRunLate},
-      {"slow", 10, 0, 100, OverrunPolicy::kSkipToLatest},
-  };
   struct Light final : hsim::rt::Task {
     std::uint64_t jobs = 0;
     void step(const hsim::rt::TickContext&) noexcept override { ++jobs; }
   } fast;
   Overrunner slow(10'000'000);
-  hsim::rt::Task* tasks[] = {&fast, &slow};
-  hsim::rt::Executive ex(table, tasks, options());
+  const hsim::rt::ScheduledTask table[] = {
+      {{"dynamics", 1, 0, 100, OverrunPolicy::kRunLate}, &fast},
+      {{"slow", 10, 0, 100, OverrunPolicy::kSkipToLatest}, &slow},
+  };
+  hsim::rt::Executive ex(table, options());
   ASSERT_TRUE(ex.run(300)) << ex.error();
   EXPECT_EQ(fast.jobs, 300u);
   if (ex.rt_status().realtime()) {

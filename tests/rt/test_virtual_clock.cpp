@@ -35,10 +35,10 @@ Trace run_once(std::uint64_t ticks) {
   Trace trace;
   trace.events.reserve(1000);
   Recorder a(0, trace), d(1, trace), v(2, trace), s(3, trace);
-  hsim::rt::Task* tasks[] = {&a, &d, &v, &s};
+  const hsim::rt::ScheduledTask table[] = {{kTable[0], &a}, {kTable[1], &d}, {kTable[2], &v}, {kTable[3], &s}};
   hsim::rt::ExecutiveOptions o;
   o.clock = hsim::rt::ClockKind::kVirtual;
-  hsim::rt::Executive ex(kTable, tasks, o);
+  hsim::rt::Executive ex(table, o);
   EXPECT_TRUE(ex.run(ticks)) << ex.error();
   EXPECT_EQ(ex.stats(1).releases.load(), ticks);
   EXPECT_EQ(ex.stats(0).releases.load(), (ticks + 7) / 8);
@@ -75,11 +75,11 @@ TEST(VirtualClock, UnschedulableTableIsRefusedWithNumbers) {
   };
   Trace trace;
   Recorder a(0, trace), b(1, trace);
-  hsim::rt::Task* tasks[] = {&a, &b};
+  const hsim::rt::ScheduledTask table[] = {{heavy[0], &a}, {heavy[1], &b}};
   hsim::rt::ExecutiveOptions o;
   o.clock = hsim::rt::ClockKind::kVirtual;
   o.tick_ns = 2'600'000;
-  hsim::rt::Executive ex(heavy, tasks, o);
+  hsim::rt::Executive ex(table, o);
   EXPECT_FALSE(ex.run(10));
   EXPECT_NE(ex.error().find("visual"), std::string::npos) << ex.error();
   EXPECT_NE(ex.error().find("MISSES"), std::string::npos) << ex.error();

@@ -17,6 +17,7 @@
 #include "heli/trim.hpp"
 #include "rt/alloc_counter.hpp"
 #include "rt/executive.hpp"
+#include "sim_test_support.hpp"
 #include "tasks/simulation.hpp"
 
 namespace {
@@ -151,15 +152,7 @@ class Arming final : public rt::Task {
 
 namespace {
 tasks::SimSetup periodic_path_setup() {
-  tasks::SimSetup s;
-  s.scenario = config::load_scenario(config::default_scenario_path());
-  {
-    config::Document doc(s.scenario.resolve(s.scenario.aircraft_file));
-    s.aircraft = config::read_aircraft(doc);
-    s.gear = config::read_landing_gear(doc.root());
-  }
-  s.ship = config::load_ship(s.scenario.resolve(s.scenario.ship_file));
-  EXPECT_TRUE(ship::SeaParams::from_sea_state(5, s.sea));
+  tasks::SimSetup s = test::default_setup();
   s.visual_link.destinations.push_back({hal::VisualProtocol::kHsimVisual, "127.0.0.1", 5699});
   return s;
 }
@@ -167,20 +160,11 @@ tasks::SimSetup periodic_path_setup() {
 // 10,200 ticks of the executive on the virtual clock; the counter is armed
 // from tick 100 to 10,100 (inside the dynamics task, so every task of those
 // ticks runs inside the window).
-std::uint64_t allocations_over_10000_ticks(tasks::Simulation& sim, double dt_s, std::size_t& table_size) {
-  auto table = sim.task_table();
-  auto list = sim.tasks();
-  table_size = table.size();
-  Arming arming(list[0]);
-  list[0] = &arming;
-  rt::ExecutiveOptions o;
-  o.clock = rt::ClockKind::kVirtual;
-  o.tick_ns = static_cast<rt::Nanos>(std::llround(dt_s * 1e9));
-  rt::Executive ex(table, list, o);
+std::uint64_t allocations_over_10000_ticks(tasks::Simulation& sim, std::size_t& table_size) {
+  Arming arming(test::dynamics_task(sim));
   rt::alloc_counter::reset();
-  EXPECT_TRUE(ex.run(10'200)) << ex.error();
+  table_size = test::run_schedule(sim, 10'200, &arming);
   rt::alloc_counter::disarm();
-  EXPECT_EQ(ex.stats(0).releases.load(), 10'200u);
   return rt::alloc_counter::allocations();
 }
 }  // namespace
@@ -189,7 +173,7 @@ TEST(SimulationPeriodicPath, TenThousandTicksOfTheWholeSimulationAllocateNothing
   const tasks::SimSetup s = periodic_path_setup();
   tasks::Simulation sim(s);
   std::size_t n = 0;
-  EXPECT_EQ(allocations_over_10000_ticks(sim, s.dt_s, n), 0u) << "operator new on the simulation's periodic path";
+  EXPECT_EQ(allocations_over_10000_ticks(sim, n), 0u) << "operator new on the simulation's periodic path";
   EXPECT_EQ(n, 4u);  // dynamics, sas, visual, autopilot
 }
 
@@ -205,7 +189,7 @@ TEST(SimulationPeriodicPath, MotionAndLoadingTasksAllocateNothing) {
   s.rig_links = true;
   tasks::Simulation sim(s);
   std::size_t n = 0;
-  EXPECT_EQ(allocations_over_10000_ticks(sim, s.dt_s, n), 0u) << "operator new on the rig tasks' periodic path";
+  EXPECT_EQ(allocations_over_10000_ticks(sim, n), 0u) << "operator new on the rig tasks' periodic path";
   EXPECT_EQ(n, 6u);  // + motion, loading
   ASSERT_NE(sim.motion_report(), nullptr);
   tasks::MotionReport m;
@@ -247,15 +231,8 @@ TEST(SimulationMotionTask, ParksWhenNoFreshStateArrivesFor100ms) {
   s.visual_link.destinations.clear();
   s.motion = config::MotionConfig{};
   tasks::Simulation sim(s);
-  auto table = sim.task_table();
-  auto list = sim.tasks();
-  StopsAt frozen(list[0], 4000);
-  list[0] = &frozen;
-  rt::ExecutiveOptions o;
-  o.clock = rt::ClockKind::kVirtual;
-  o.tick_ns = static_cast<rt::Nanos>(std::llround(s.dt_s * 1e9));
-  rt::Executive ex(table, list, o);
-  ASSERT_TRUE(ex.run(6000)) << ex.error();
+  StopsAt frozen(test::dynamics_task(sim), 4000);
+  test::run_schedule(sim, 6000, &frozen);
   tasks::MotionReport m;
   ASSERT_NE(sim.motion_report()->read(m), 0u);
   const double period_s = 2 * s.dt_s;
@@ -283,13 +260,7 @@ TEST(SimulationLoadingTask, AfcsParallelTrimIsTheLoaderSpringCentre) {
   s.afcs.backdriven_sticks = true;
   s.loading = config::LoadingConfig{};
   tasks::Simulation sim(s);
-  auto table = sim.task_table();
-  auto list = sim.tasks();
-  rt::ExecutiveOptions o;
-  o.clock = rt::ClockKind::kVirtual;
-  o.tick_ns = static_cast<rt::Nanos>(std::llround(s.dt_s * 1e9));
-  rt::Executive ex(table, list, o);
-  ASSERT_TRUE(ex.run(2001)) << ex.error();
+  test::run_schedule(sim, 2001);
   tasks::LoadingReport l;
   ASSERT_NE(sim.loading_report()->read(l), 0u);
   tasks::SimState st;

@@ -16,6 +16,7 @@
 #include "rt/executive.hpp"
 #include "rt/latest.hpp"
 #include "rt/time.hpp"
+#include "sim_test_support.hpp"
 #include "tasks/simulation.hpp"
 
 namespace {
@@ -61,33 +62,17 @@ class Inceptor final : public rt::Task {
 }  // namespace
 
 TEST(SimulationInceptors, TheSampleFliesAndItsAgeIsCountedWithoutAllocation) {
-  tasks::SimSetup s;
-  s.scenario = config::load_scenario(config::default_scenario_path());
+  tasks::SimSetup s = test::default_setup();
   s.scenario.autopilot = false;
-  {
-    config::Document doc(s.scenario.resolve(s.scenario.aircraft_file));
-    s.aircraft = config::read_aircraft(doc);
-    s.gear = config::read_landing_gear(doc.root());
-  }
-  s.ship = config::load_ship(s.scenario.resolve(s.scenario.ship_file));
-  ASSERT_TRUE(ship::SeaParams::from_sea_state(5, s.sea));
   rt::Latest<hal::InceptorSample> latest;
   s.inceptors = &latest;
   s.inceptor_sources = 1;
   tasks::Simulation sim(s);
-  auto table = sim.task_table();
-  auto list = sim.tasks();
-  Inceptor inceptor(list[0], latest);
+  Inceptor inceptor(test::dynamics_task(sim), latest);
   // 2 % of travel forward of the trim position: a small, visible input.
   inceptor.x_value = static_cast<float>(sim.trim().pilot.long_cyclic + 0.02);
-  list[0] = &inceptor;
-  rt::ExecutiveOptions o;
-  o.clock = rt::ClockKind::kReal;
-  o.rt_policy = rt::RtPolicy::kOff;
-  o.tick_ns = static_cast<rt::Nanos>(std::llround(s.dt_s * 1e9));
-  rt::Executive ex(table, list, o);
   rt::alloc_counter::reset();
-  ASSERT_TRUE(ex.run(1500)) << ex.error();
+  test::run_schedule(sim, 1500, &inceptor, rt::ClockKind::kReal);
   rt::alloc_counter::disarm();
   EXPECT_EQ(rt::alloc_counter::allocations(), 0u) << "operator new on the inceptor path";
 
@@ -106,13 +91,13 @@ TEST(SimulationInceptors, TheSampleFliesAndItsAgeIsCountedWithoutAllocation) {
   // Every step counts the age of source 0 (1500 steps); every new sample
   // (375) counts once at its first read. Ages are never negative: the
   // sample is published before the step reads it, on the same clock.
-  ASSERT_EQ(sim.input_age_sources(), 1u);
-  const hal::InputAgeStats* a = sim.input_age(0);
+  ASSERT_NE(sim.input_age(), nullptr);
+  ASSERT_EQ(sim.input_age()->devices(), 1u);
+  const hal::InputAgeStats* a = sim.input_age()->device(0);
   ASSERT_NE(a, nullptr);
   EXPECT_EQ(a->count(), 1500u);
   EXPECT_EQ(a->negative(), 0u);
-  const hal::InputAgeStats* f = sim.input_age_first_read();
-  ASSERT_NE(f, nullptr);
+  const hal::InputAgeStats* f = &sim.input_age()->first_read();
   EXPECT_EQ(f->count(), inceptor.published());
   EXPECT_EQ(f->negative(), 0u);
   // Sim time of a monotonic instant: the release of tick k is t0 + k dt.
@@ -166,30 +151,11 @@ class Takeover final : public rt::Task {
 };
 
 tasks::SimSetup takeover_setup(rt::Latest<hal::InceptorSample>& latest) {
-  tasks::SimSetup s;
-  s.scenario = config::load_scenario(config::default_scenario_path());
-  {
-    config::Document doc(s.scenario.resolve(s.scenario.aircraft_file));
-    s.aircraft = config::read_aircraft(doc);
-    s.gear = config::read_landing_gear(doc.root());
-  }
-  s.ship = config::load_ship(s.scenario.resolve(s.scenario.ship_file));
-  EXPECT_TRUE(ship::SeaParams::from_sea_state(5, s.sea));
+  tasks::SimSetup s = test::default_setup();
   s.inceptors = &latest;
   s.inceptor_sources = 2;
   s.human_sources = 1U << 0;  // device 0 is a human's stick, device 1 a script
   return s;
-}
-
-void run_virtual(tasks::Simulation& sim, Takeover& wrapper, std::vector<rt::Task*>& list, std::uint64_t ticks, double dt_s) {
-  auto table = sim.task_table();
-  list[0] = &wrapper;
-  rt::ExecutiveOptions o;
-  o.clock = rt::ClockKind::kVirtual;
-  o.tick_ns = static_cast<rt::Nanos>(std::llround(dt_s * 1e9));
-  rt::Executive ex(table, list, o);
-  sim.attach(&ex);
-  ASSERT_TRUE(ex.run(ticks)) << ex.error();
 }
 }  // namespace
 
@@ -198,12 +164,11 @@ TEST(SimulationTakeover, AHumanMovingTheStickTakesOverWithoutAStep) {
   const tasks::SimSetup s = takeover_setup(latest);
   ASSERT_TRUE(s.scenario.autopilot);
   tasks::Simulation sim(s);
-  auto list = sim.tasks();
-  Takeover w(list[0], latest, sim);
+  Takeover w(test::dynamics_task(sim), latest, sim);
   w.rest = 0.05f;
   w.step_size = 0.25f;  // 12.5 % of the cyclic's travel (-1..1): over the 10 % threshold
   w.move_tick = 1500;
-  run_virtual(sim, w, list, 3000, s.dt_s);
+  test::run_schedule(sim, 3000, &w);
   ASSERT_EQ(w.states.size(), 3000u);
 
   // The script swinging the lateral cyclic by 80 % never took over; the
@@ -241,11 +206,10 @@ TEST(SimulationTakeover, TheAfcsDisengageButtonTakesOver) {
   rt::Latest<hal::InceptorSample> latest;
   const tasks::SimSetup s = takeover_setup(latest);
   tasks::Simulation sim(s);
-  auto list = sim.tasks();
-  Takeover w(list[0], latest, sim);
+  Takeover w(test::dynamics_task(sim), latest, sim);
   w.rest = 0.0f;
   w.button_tick = 800;
-  run_virtual(sim, w, list, 1200, s.dt_s);
+  test::run_schedule(sim, 1200, &w);
   const tasks::MissionStatus m = sim.mission();
   ASSERT_TRUE(m.taken_over);
   EXPECT_EQ(m.takeover_axis, -1);
@@ -259,11 +223,10 @@ TEST(SimulationTakeover, NoHumanSourceNoTakeover) {
   tasks::SimSetup s = takeover_setup(latest);
   s.human_sources = 0;  // both devices are scripts
   tasks::Simulation sim(s);
-  auto list = sim.tasks();
-  Takeover w(list[0], latest, sim);
+  Takeover w(test::dynamics_task(sim), latest, sim);
   w.step_size = 0.9f;
   w.move_tick = 300;
-  run_virtual(sim, w, list, 1000, s.dt_s);
+  test::run_schedule(sim, 1000, &w);
   EXPECT_FALSE(sim.mission().taken_over);
   EXPECT_FALSE(w.states.back().human_in_control);
 }

@@ -11,18 +11,10 @@
 
 #include "hal/inceptor_rig.hpp"
 #include "hal/inceptor_source.hpp"
+#include "hal/rig_names.hpp"
 #include "rt/time.hpp"
 
 namespace hsim::hal {
-
-// Codes from linux/input-event-codes.h (kept here so this file needs no libevdev).
-inline constexpr std::uint16_t kEvSyn = 0x00;
-inline constexpr std::uint16_t kEvKey = 0x01;
-inline constexpr std::uint16_t kEvAbs = 0x03;
-inline constexpr std::uint16_t kSynReport = 0;
-inline constexpr std::uint16_t kSynDropped = 3;
-inline constexpr std::size_t kAbsCount = 0x40;
-inline constexpr std::size_t kKeyCount = 0x300;
 
 struct EvdevEvent {
   rt::Nanos t_ns = 0;  // event time (CLOCK_MONOTONIC after EVIOCSCLOCKID; recording time in replays)

@@ -13,8 +13,6 @@ struct libevdev;
 
 namespace hsim::hal {
 
-// Resolves "ABS_X", "BTN_TRIGGER", "KEY_A" or a number to an event code.
-bool evdev_code_from_name(std::uint16_t type, const std::string& name, std::uint32_t& code) noexcept;
 std::string evdev_code_name(std::uint16_t type, std::uint32_t code);
 
 struct EvdevNodeInfo {

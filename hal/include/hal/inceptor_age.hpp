@@ -2,8 +2,11 @@
 // Input age at the dynamics task: the step's time minus the kernel receive
 // time of the newest input in the sample it used. Recorded once per step,
 // fixed storage (10 us bins up to 200 ms, one overflow bin), no allocation.
+#include <algorithm>
 #include <array>
 #include <cstdint>
+#include <memory>
+#include <vector>
 
 #include "hal/inceptor_sample.hpp"
 #include "rt/time.hpp"
@@ -63,6 +66,40 @@ class InputAgeStats {
   std::uint64_t negative_ = 0;
   rt::Nanos max_ = 0;
   double sum_ = 0.0;
+};
+
+// The input age the dynamics task sees: per rig device, the step's read
+// minus the kernel receive time of that device's newest input, every step;
+// and, for the newest input of each new sample, at the first step that reads
+// it. Storage is sized at construction; add() allocates nothing.
+class InputAgeMeter {
+ public:
+  explicit InputAgeMeter(std::size_t devices)
+      : per_device_(std::min(devices, kMaxDevices)), first_read_(std::make_unique<InputAgeStats>()) {}
+
+  void add(const InceptorSample& is, rt::Nanos read_ns) noexcept {
+    std::array<rt::Nanos, kMaxDevices> newest{};
+    for (const AxisChannel& ch : is.axes) {
+      if (ch.updates == 0 || ch.device >= per_device_.size()) continue;
+      newest[ch.device] = std::max(newest[ch.device], ch.t_kernel_ns);
+    }
+    for (std::size_t d = 0; d < per_device_.size(); ++d) {
+      if (newest[d] > 0) per_device_[d].add(read_ns - newest[d]);
+    }
+    if (is.seq != last_seq_ && is.t_kernel_ns > 0) {
+      last_seq_ = is.seq;
+      first_read_->add(read_ns - is.t_kernel_ns);
+    }
+  }
+
+  std::size_t devices() const noexcept { return per_device_.size(); }
+  const InputAgeStats* device(std::size_t d) const noexcept { return d < per_device_.size() ? &per_device_[d] : nullptr; }
+  const InputAgeStats& first_read() const noexcept { return *first_read_; }
+
+ private:
+  std::vector<InputAgeStats> per_device_;
+  std::unique_ptr<InputAgeStats> first_read_;
+  std::uint64_t last_seq_ = 0;
 };
 
 }  // namespace hsim::hal

@@ -55,7 +55,7 @@ struct HubCounters {
 
 class InceptorHub {
  public:
-  static constexpr std::size_t kMaxDevices = 32;
+  static constexpr std::size_t kMaxDevices = hal::kMaxDevices;
   explicit InceptorHub(const RigSpec& rig);
 
   // Applies what device `device` read. `now` is the poll time.

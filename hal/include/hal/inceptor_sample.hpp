@@ -14,6 +14,7 @@
 // inversion) and clamped to its range; a value the hal could not trust never
 // gets here (it is rejected and counted where it was decoded).
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string_view>
 #include <type_traits>
@@ -87,6 +88,9 @@ enum StatusBits : std::uint32_t {
   kStatusResynced = 1u << 6,      // an evdev SYN_DROPPED resync happened since the previous sample
   kStatusReplay = 1u << 7,        // the inputs come from a replay or a script
 };
+
+// Rig devices a sample can name (AxisChannel::device; bit masks of devices are 32 bits).
+inline constexpr std::size_t kMaxDevices = 32;
 
 struct AxisChannel {
   float value = 0.0f;              // calibrated, in [axis_min, axis_max]

@@ -9,16 +9,10 @@
 #include <vector>
 
 #include "hal/inceptor_source.hpp"
+#include "hal/rig_names.hpp"
 #include "hal/udp_inceptor_datagram.hpp"
 
 namespace hsim::hal {
-
-struct UdpPeer {
-  in_addr_t address = 0;  // network order
-  std::uint16_t port = 0; // host order, 0 = any
-};
-// "127.0.0.1" or "10.0.0.5:47012"; false if malformed.
-bool parse_udp_peer(const std::string& text, UdpPeer& out) noexcept;
 
 class UdpInceptorSource final : public InceptorSource {
  public:

@@ -35,6 +35,13 @@ class Task {
   virtual void step(const TickContext& ctx) noexcept = 0;
 };
 
+// One row of the executive's table: a task's schedule and the task that runs
+// it, together, so that nothing is matched by position.
+struct ScheduledTask {
+  TaskSpec spec;
+  Task* task = nullptr;
+};
+
 enum class ClockKind : std::uint8_t { kReal, kVirtual };
 
 // How a job's CPU time is taken. kThreadCpu: CLOCK_THREAD_CPUTIME_ID around
@@ -68,8 +75,9 @@ struct TaskReport {
 
 class Executive {
  public:
-  // `tasks[i]` runs the job of `table[i]`. Both must outlive the executive.
-  Executive(std::span<const TaskSpec> table, std::span<Task* const> tasks, ExecutiveOptions options);
+  // The tasks must outlive the executive; the rows are copied. Priorities
+  // are rate-monotonic, ties by row order.
+  Executive(std::span<const ScheduledTask> rows, ExecutiveOptions options);
   ~Executive();
   Executive(const Executive&) = delete;
   Executive& operator=(const Executive&) = delete;
@@ -92,6 +100,7 @@ class Executive {
   std::vector<TaskReport> reports() const;
   const TaskStats& stats(std::size_t i) const noexcept { return *stats_[i]; }
   std::size_t size() const noexcept { return table_.size(); }
+  std::span<const TaskSpec> table() const noexcept { return table_; }
   Nanos elapsed_ns() const noexcept { return elapsed_ns_; }
 
   // Called once from run()'s thread as soon as the real-time set-up is known

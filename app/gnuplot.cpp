@@ -1,4 +1,4 @@
-#include "plot.hpp"
+#include "gnuplot.hpp"
 
 #include <sys/wait.h>
 #include <unistd.h>

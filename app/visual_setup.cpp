@@ -1,6 +1,6 @@
 #include <stdexcept>
 
-#include "visual_support.hpp"
+#include "visual_setup.hpp"
 
 namespace hsim::app {
 

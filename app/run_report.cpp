@@ -1,4 +1,4 @@
-#include "report.hpp"
+#include "run_report.hpp"
 
 #include <sys/resource.h>
 
@@ -12,7 +12,7 @@
 #include <fmt/format.h>
 
 #include "common/units.hpp"
-#include "plot.hpp"
+#include "gnuplot.hpp"
 #include "rt/report.hpp"
 
 namespace hsim::app {
@@ -93,7 +93,7 @@ void add_rig_sections(nlohmann::json& j, const tasks::Simulation& sim) {
   }
 }
 
-std::string make_plots(const std::string& dir, const Table& t, const tasks::MissionStatus& m, const rt::Executive& ex) {
+std::string make_plots(const std::string& dir, const Table& t, const mission::MissionStatus& m, const rt::Executive& ex) {
   std::string errors;
   auto keep = [&](const std::string& e) {
     if (!e.empty()) errors += e + "; ";
@@ -156,7 +156,7 @@ double seconds(const timeval& tv) { return static_cast<double>(tv.tv_sec) + stat
 // its cause and the parts of its latency.
 nlohmann::json violation_list(const tasks::Simulation& sim) {
   nlohmann::json v = nlohmann::json::array();
-  for (const tasks::LatencyViolation& x : sim.latency_violations()) {
+  for (const tasks::LatencyViolation& x : sim.visual()->violations()) {
     const hal::LatencyFrame& f = x.frame;
     v.push_back({{"tick", x.tick},
                  {"sim_time_s", x.t_s},
@@ -189,10 +189,10 @@ CpuClock CpuClock::now() noexcept {
 nlohmann::json write_run_report(const std::string& dir, const LoadedSetup& setup, const tasks::Simulation& sim,
                                 const rt::Executive& ex, bool interrupted, bool plots, const RunCpu& cpu,
                                 const nlohmann::json& extra) {
-  const tasks::MissionStatus m = sim.mission();
+  const mission::MissionStatus m = sim.mission();
   const auto& sc = setup.sim.scenario;
-  nlohmann::json mission = {{"result", tasks::to_string(m.result)}, {"reason", m.reason}, {"time_s", m.t_s}};
-  if (m.result == tasks::MissionResult::kInProgress) mission["result"] = interrupted ? "interrupted" : "timed_out";
+  nlohmann::json mission = {{"result", mission::to_string(m.result)}, {"reason", m.reason}, {"time_s", m.t_s}};
+  if (m.result == mission::MissionResult::kInProgress) mission["result"] = interrupted ? "interrupted" : "timed_out";
   if (m.landing.touched_down) {
     mission["touchdown"] = {
         {"time_s", m.landing.touchdown_time_s},
@@ -204,11 +204,11 @@ nlohmann::json write_run_report(const std::string& dir, const LoadedSetup& setup
         {"deck_roll_deg", m.deck_roll_at_td_deg},
         {"deck_pitch_deg", m.deck_pitch_at_td_deg},
         {"deck_heave_rate_mps", m.deck_heave_rate_at_td_mps},
-        {"roll_relative_to_deck_deg", m.landing.roll_rel_deck_rad * 57.29577951308232},
-        {"pitch_relative_to_deck_deg", m.landing.pitch_rel_deck_rad * 57.29577951308232},
+        {"roll_relative_to_deck_deg", m.landing.roll_rel_deck_rad * units::kDegPerRad},
+        {"pitch_relative_to_deck_deg", m.landing.pitch_rel_deck_rad * units::kDegPerRad},
         {"peak_leg_load_N", m.landing.peak_leg_load_N},
         {"bounces", m.landing.bounces},
-        {"stayed_on_deck", m.landing.stayed_on_deck && m.result == tasks::MissionResult::kLanded},
+        {"stayed_on_deck", m.landing.stayed_on_deck && m.result == mission::MissionResult::kLanded},
     };
     mission["time_on_deck_s"] = m.time_on_deck_s;
   }
@@ -247,8 +247,8 @@ nlohmann::json write_run_report(const std::string& dir, const LoadedSetup& setup
       {"trim",
        {{"speed_kt", sc.ship_speed_kt + sc.start_speed_kt},
         {"converged", sim.trim().converged},
-        {"pitch_deg", sim.trim().pitch_rad * 57.29577951308232},
-        {"roll_deg", sim.trim().roll_rad * 57.29577951308232},
+        {"pitch_deg", sim.trim().pitch_rad * units::kDegPerRad},
+        {"roll_deg", sim.trim().roll_rad * units::kDegPerRad},
         {"collective", sim.trim().pilot.collective}}},
       {"quiescent_periods", periods},
       {"final", final_state},
@@ -264,12 +264,13 @@ nlohmann::json write_run_report(const std::string& dir, const LoadedSetup& setup
         {"sim_s", cpu.sim_s},
         {"cpu_per_sim_s", cpu.sim_s > 0 ? cpu.cpu_s() / cpu.sim_s : 0.0}}},
   };
-  if (const hal::LatencyMonitor* lm = sim.visual_latency(); lm != nullptr) {
+  if (const tasks::VisualTask* visual = sim.visual(); visual != nullptr) {
+    const hal::LatencyMonitor* lm = &visual->latency();
     nlohmann::json causes;
     for (std::size_t c = 0; c < static_cast<std::size_t>(hal::LatencyCause::kCount); ++c) {
       causes[hal::to_string(static_cast<hal::LatencyCause>(c))] = lm->violations_by(static_cast<hal::LatencyCause>(c));
     }
-    const hal::VisualLink* link = sim.visual_link();
+    const hal::VisualLink* link = &visual->link();
     std::uint64_t sent = 0, dropped = 0;
     for (std::size_t i = 0; link != nullptr && i < link->destination_count(); ++i) {
       sent += link->stats(i).datagrams_sent.load();

@@ -5,8 +5,8 @@
 #include "config/contact_config.hpp"
 #include "config/ship_config.hpp"
 #include "config/toml_reader.hpp"
-#include "sim_setup.hpp"
-#include "visual_support.hpp"
+#include "load_setup.hpp"
+#include "visual_setup.hpp"
 
 namespace hsim::app {
 
@@ -47,7 +47,7 @@ LoadedSetup load_setup(const std::string& scenario_path, const std::vector<std::
   visual.destinations.push_back({"hsim-visual", "127.0.0.1", config::kDefaultHsimVisualPort});
   s.visual_link = to_link_config(visual);
   s.visual_origin = to_origin(visual);
-  s.divisors[2] = visual.divisor;
+  s.visual_divisor = visual.divisor;
   s.pilot.approach = s.scenario.approach == "stern" ? pilot::Approach::kStern : pilot::Approach::kPortQuarter;
   return out;
 }

@@ -1,10 +1,15 @@
 #pragma once
-// Payloads exchanged between the simulator's tasks through rt::Latest (and
-// recorded through rt::Ring): plain, trivially copyable structs with the
-// sequence numbers and timestamps of the data they were computed from.
+// The messages the simulator's tasks publish through rt::Latest (and record
+// through rt::Ring): plain, trivially copyable structs with the sequence
+// numbers and timestamps of the data they were computed from. Who publishes
+// each and who reads it: tasks/data_path.hpp.
 #include <array>
 #include <cstdint>
 #include <type_traits>
+
+#include "mission/judge.hpp"
+#include "motion/motion_system.hpp"
+#include "ship/deck_monitor.hpp"
 
 namespace hsim::tasks {
 
@@ -52,7 +57,7 @@ struct SimState {
   std::array<double, 4> q_deck{1.0, 0.0, 0.0, 0.0};
   double deck_roll_deg = 0.0, deck_pitch_deg = 0.0, deck_heave_rate_mps = 0.0;
   double deck_energy_index = 0.0;
-  int deck_cue = 0;                    // 0 red, 1 amber, 2 green
+  ship::LandingCue deck_cue = ship::LandingCue::kRed;  // the deck monitor's landing-period cue
   // Relative to the landing spot (ship heading axes: x to the bow, y to starboard, z down).
   std::array<double, 3> rel_pos_m{};
   std::array<double, 3> rel_vel_mps{};
@@ -76,15 +81,28 @@ struct SimState {
 };
 static_assert(std::is_trivially_copyable_v<SimState>);
 
-// What the automatic pilot (or the inceptor source) commands.
+// What the automatic pilot commands.
 struct PilotOut {
   std::uint64_t seq = 0;
-  std::int64_t t_sample_ns = 0;       // inceptor kernel time, or the pilot task's release
+  std::int64_t t_sample_ns = 0;       // the pilot task's release
   std::array<double, 4> stick{0.0, 0.0, 0.5, 0.0};
   int phase = 0;
   std::array<double, 3> target_m{};
 };
 static_assert(std::is_trivially_copyable_v<PilotOut>);
+
+// The control selection of the dynamics step (mission::ControlSelector):
+// the stick the step flew and, while a human flies, the cockpit's trim
+// buttons and fail-safe, for the AFCS and the control loader.
+struct ControlsOut {
+  std::uint64_t tick = 0;              // of the dynamics step
+  std::array<double, 4> stick{0.0, 0.0, 0.5, 0.0};  // normalised, before the AFCS
+  bool human_in_control = false;       // the automatic pilot is off or was taken over
+  bool trim_release = false;           // cyclic force-trim release held
+  std::array<std::int8_t, 2> beep{};   // 4-way beep trim: fwd(+)/aft, right(+)/left
+  bool hold_attitude = false;          // inceptor fail-safe "hold_attitude" is active
+};
+static_assert(std::is_trivially_copyable_v<ControlsOut>);
 
 // What the AFCS computer commands (SAS task).
 struct AfcsOut {
@@ -94,5 +112,46 @@ struct AfcsOut {
   bool sas = false, attitude = false, altitude = false, heading = false, airspeed = false;
 };
 static_assert(std::is_trivially_copyable_v<AfcsOut>);
+
+using mission::MissionResult;
+using mission::MissionStatus;
+
+// What the motion task publishes (MotionTask): the drive's state and counters.
+struct MotionReport {
+  std::uint64_t steps = 0;
+  motion::SafetyState state = motion::SafetyState::kOff;
+  motion::ParkReason park_reason = motion::ParkReason::kNone;
+  motion::MotionStatus status = motion::MotionStatus::kOk;
+  bool link_open = false;
+  std::uint64_t frames_sent = 0;
+  std::uint64_t send_errors = 0;
+  std::uint64_t stale_steps = 0;         // steps without a fresh vehicle state
+  std::uint64_t watchdog_parks = 0;      // parks the input watchdog started
+  std::uint64_t limited_steps = 0;       // steps on which a shaper limit was binding
+  double engaged_s = 0.0;                // time spent Engaged
+  double last_fresh_s = 0.0;             // drive time (steps x period) of the newest fresh state
+  double watchdog_park_s = -1.0;         // drive time the last watchdog park began (-1: none)
+  double max_speed_mps = 0.0;            // largest |actuator speed| commanded
+  double max_accel_mps2 = 0.0;
+  std::array<double, 6> length_m{};
+  std::array<double, 6> pose{};          // x, y, z (m), roll, pitch, yaw (rad)
+};
+static_assert(std::is_trivially_copyable_v<MotionReport>);
+
+// What the loading task publishes (LoadingTask): the link and the loader's sticks.
+struct LoadingReport {
+  std::uint64_t steps = 0;
+  bool link_open = false;
+  std::uint64_t commands_sent = 0;
+  std::uint64_t send_errors = 0;
+  std::uint64_t reports = 0;             // loader reports accepted
+  std::uint64_t stale_transitions = 0;   // axes going stale (hub counters)
+  bool link_fresh = false;               // a report within the link timeout
+  std::uint32_t loader_status = 0;       // hal::kLoaderStatus* bits of the newest report
+  std::array<double, 4> trim_command_m{};  // spring centre sent (AFCS parallel trim)
+  std::array<double, 4> position_m{};      // stick positions reported
+  std::array<double, 4> reported_trim_m{}; // spring centre the loader reports in use
+};
+static_assert(std::is_trivially_copyable_v<LoadingReport>);
 
 }  // namespace hsim::tasks

@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "rt/executive.hpp"
-#include "sim_setup.hpp"
+#include "load_setup.hpp"
 
 namespace hsim::app {
 

@@ -93,7 +93,7 @@ nlohmann::json InceptorRun::report(const tasks::Simulation& sim) {
                         {"sequence_gaps", sc.sequence_gaps},
                         {"kernel_drops", sc.kernel_drops},
                         {"no_timestamp", sc.no_timestamp}};
-    if (const hal::InputAgeStats* a = sim.input_age(d); a != nullptr) s["input_age"] = age_json(*a);
+    if (const hal::InputAgeStats* a = sim.input_age() != nullptr ? sim.input_age()->device(d) : nullptr; a != nullptr) s["input_age"] = age_json(*a);
     sources.push_back(s);
   }
   nlohmann::json events = nlohmann::json::array();
@@ -125,7 +125,7 @@ nlohmann::json InceptorRun::report(const tasks::Simulation& sim) {
                       {"failsafe_engaged", c.hub.failsafe_engaged},
                       {"events_dropped", c.hub.events_dropped},
                       {"publications", c.publications}};
-  if (const hal::InputAgeStats* a = sim.input_age_first_read(); a != nullptr) j["input_age_first_read"] = age_json(*a);
+  if (sim.input_age() != nullptr) j["input_age_first_read"] = age_json(sim.input_age()->first_read());
   if (!io_->sched_problem().empty()) j["sched_problem"] = io_->sched_problem();
   return j;
 }

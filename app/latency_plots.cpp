@@ -6,8 +6,8 @@
 
 #include <fmt/format.h>
 
-#include "plot.hpp"
-#include "report.hpp"
+#include "gnuplot.hpp"
+#include "run_report.hpp"
 #include "rt/report.hpp"
 
 namespace hsim::app {
@@ -56,7 +56,8 @@ std::string write_latency_plots(const std::string& dir, const tasks::Simulation&
                                 const std::vector<std::string>& source_names) {
   std::string errors;
   std::vector<Panel> lp;
-  if (const hal::LatencyMonitor* lm = sim.visual_latency(); lm != nullptr && lm->frames() > lm->unmeasured()) {
+  if (const hal::LatencyMonitor* lm = sim.visual() != nullptr ? &sim.visual()->latency() : nullptr;
+      lm != nullptr && lm->frames() > lm->unmeasured()) {
     using H = rt::Histogram<hal::LatencyMonitor::kBins>;
     const H& l = lm->latency();
     const double budget_us = static_cast<double>(lm->budget_ns()) / 1e3;
@@ -86,8 +87,9 @@ std::string write_latency_plots(const std::string& dir, const tasks::Simulation&
     }
     lp.push_back({"Decimation phase: dynamics steps from the first read of the sample to the frame (last bin: 63 or more, a sample held)", "ticks", "frames", {ph}, {}});
   }
-  for (std::size_t d = 0; d < sim.input_age_sources(); ++d) {
-    const hal::InputAgeStats* s = sim.input_age(d);
+  const hal::InputAgeMeter* age = sim.input_age();
+  for (std::size_t d = 0; age != nullptr && d < age->devices(); ++d) {
+    const hal::InputAgeStats* s = age->device(d);
     if (s == nullptr || s->count() == 0) continue;
     const double bin_us = static_cast<double>(hal::InputAgeStats::kBinNs) / 1e3;
     const double amax = static_cast<double>(s->max_ns()) / 1e3;
@@ -100,7 +102,7 @@ std::string write_latency_plots(const std::string& dir, const tasks::Simulation&
     p.log_y = true;
     lp.push_back(p);
   }
-  if (const hal::InputAgeStats* f = sim.input_age_first_read(); f != nullptr && f->count() != 0) {
+  if (const hal::InputAgeStats* f = age != nullptr ? &age->first_read() : nullptr; f != nullptr && f->count() != 0) {
     const double bin_us = static_cast<double>(hal::InputAgeStats::kBinNs) / 1e3;
     const double amax = static_cast<double>(f->max_ns()) / 1e3;
     Panel p{fmt::format("Input age of each new inceptor sample at its first dynamics read: p50 {:.0f} us, p99 {:.0f} us, max {:.0f} us",

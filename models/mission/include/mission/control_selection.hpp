@@ -1,0 +1,82 @@
+#pragma once
+// Control selection: which stick flies this step. The automatic pilot's, or
+// the cockpit's inceptors (the rig's devices and the control loader's
+// sticks), and the takeover from the one to the other.
+//
+//   automatic pilot on, not taken over: the automatic pilot's stick flies;
+//     a human inceptor that moves more than `takeover_threshold` of its
+//     travel from where it first rested, or the AFCS-disengage button, takes
+//     over for the rest of the run.
+//   taken over: each axis a human drives follows its inceptor, the others
+//     stay where the automatic pilot left them, and the difference between
+//     the two sticks at the takeover fades out linearly over `takeover_fade_s`
+//     (the rotor sees no step).
+//   automatic pilot off: every axis that has had an input since start flies
+//     it (valid, stale = held, failed = held while the fail-safe applies);
+//     the others keep the last value flown (the trim position at start).
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+namespace hsim::mission {
+
+inline constexpr std::size_t kAxes = 4;  // cyclic x (fwd +), cyclic y (right +), collective (up +), pedals (right +)
+using Stick = std::array<double, kAxes>;
+
+// The state of one inceptor axis (hal::ChannelState, without the hardware).
+enum class AxisState : std::uint8_t { kNoSource, kWaiting, kValid, kStale, kFailed };
+
+struct AxisInput {
+  double value = 0.0;  // normalised, in the axis's travel
+  AxisState state = AxisState::kNoSource;
+  bool human = false;  // driven by a device a person holds (not a script or a replay)
+};
+
+// What the cockpit's inceptors say at this step.
+struct CockpitInput {
+  std::array<AxisInput, kAxes> axes{};
+  bool afcs_disengage = false;  // the button is pressed (and the buttons are valid)
+};
+
+struct SelectionParams {
+  bool autopilot = true;           // the automatic pilot flies at start
+  double takeover_threshold = 0.10;  // of an axis's travel; 0 = never
+  double takeover_fade_s = 1.0;
+  Stick travel{2.0, 2.0, 1.0, 2.0};  // max - min of each axis
+};
+
+struct Takeover {
+  bool taken_over = false;
+  double time_s = 0.0;
+  int axis = -1;  // the axis that moved, or -1 for the AFCS-disengage button
+};
+
+struct Selection {
+  Stick stick{};                  // what flies this step
+  bool from_inceptors = false;    // the cockpit's sample replaced the automatic pilot's stick
+  bool human_in_control = false;  // a human flies: the automatic pilot is off or was taken over
+};
+
+class ControlSelector {
+ public:
+  ControlSelector(const SelectionParams& p, const Stick& trim_stick) noexcept : p_(p), flown_(trim_stick) {}
+
+  // One step at time `t_s`: the automatic pilot's stick and, when the
+  // cockpit has published anything yet, its inputs (null: none).
+  Selection step(double t_s, const Stick& autopilot_stick, const CockpitInput* cockpit) noexcept;
+
+  const Takeover& takeover() const noexcept { return takeover_; }
+  bool human_in_control() const noexcept { return takeover_.taken_over || !p_.autopilot; }
+
+ private:
+  void watch_for_takeover(double t_s, const Stick& autopilot_stick, const CockpitInput& in) noexcept;
+
+  SelectionParams p_;
+  Stick flown_;  // the last value flown per axis
+  std::array<bool, kAxes> rest_seen_{};
+  Stick rest_{};
+  Stick takeover_offset_{};
+  Takeover takeover_{};
+};
+
+}  // namespace hsim::mission

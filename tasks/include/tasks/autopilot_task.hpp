@@ -1,0 +1,37 @@
+#pragma once
+// The automatic pilot's task: the newest state, seen relative to the ship's
+// mean deck, through pilot::step; publishes its stick and mission phase.
+// With the automatic pilot off it publishes the trim stick (hands off).
+#include <cstdint>
+
+#include "pilot/pilot.hpp"
+#include "rt/executive.hpp"
+#include "rt/latest.hpp"
+#include "tasks/messages.hpp"
+
+namespace hsim::tasks {
+
+class AutopilotTask final : public rt::Task {
+ public:
+  struct Io {
+    const rt::Latest<SimState>& state_sub;
+    rt::Latest<PilotOut>& pilot_pub;
+  };
+  AutopilotTask(const pilot::Params& params, const pilot::Trim& trim, bool flies, Io io) noexcept
+      : params_(params), trim_(trim), flies_(flies), io_(io) {}
+
+  void step(const rt::TickContext& ctx) noexcept override;
+
+  // What the automatic pilot perceives of a state (its guidance frame).
+  static pilot::Situation situation(const SimState& s) noexcept;
+
+ private:
+  pilot::Params params_;
+  pilot::Trim trim_;
+  bool flies_;
+  Io io_;
+  pilot::State st_;
+  std::uint64_t seq_ = 0;
+};
+
+}  // namespace hsim::tasks

@@ -1,0 +1,39 @@
+#pragma once
+// The AFCS computer's task: the sensors from the newest state and the stick
+// the dynamics step flew (the control selection's output, with the trim
+// buttons and the fail-safe while a human flies) through afcs::step;
+// publishes the series and parallel-trim actuator commands.
+#include <cstdint>
+
+#include "afcs/afcs.hpp"
+#include "rt/executive.hpp"
+#include "rt/latest.hpp"
+#include "tasks/messages.hpp"
+
+namespace hsim::tasks {
+
+class SasTask final : public rt::Task {
+ public:
+  struct Io {
+    const rt::Latest<SimState>& state_sub;
+    const rt::Latest<ControlsOut>& controls_sub;
+    rt::Latest<AfcsOut>& afcs_pub;
+  };
+  SasTask(const afcs::Params& params, const afcs::ModeRequest& modes, const std::array<double, 4>& trim_stick,
+          Io io) noexcept;
+
+  void step(const rt::TickContext& ctx) noexcept override;
+
+  // The AFCS's sensors in a state.
+  static afcs::Sensors sensors(const SimState& s) noexcept;
+
+ private:
+  afcs::Params params_;
+  afcs::ModeRequest modes_;
+  std::array<double, 4> trim_stick_;
+  Io io_;
+  afcs::State st_;
+  std::uint64_t seq_ = 0;
+};
+
+}  // namespace hsim::tasks

@@ -1,0 +1,57 @@
+#pragma once
+// The visual output task: the newest state as an hsim-visual frame (and the
+// other configured protocols) to the image generators, never blocking; the
+// stick-to-display latency of each frame against its budget.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "hal/visual_geodesy.hpp"
+#include "hal/visual_latency.hpp"
+#include "hal/visual_link.hpp"
+#include "rt/executive.hpp"
+#include "rt/latest.hpp"
+#include "tasks/messages.hpp"
+
+namespace hsim::tasks {
+
+// One visual frame over the stick-to-display budget, with its breakdown.
+struct LatencyViolation {
+  std::uint64_t tick = 0;  // of the dynamics step the frame shows
+  double t_s = 0.0;        // its sim time
+  hal::LatencyFrame frame;
+};
+
+class VisualTask final : public rt::Task {
+ public:
+  struct Io {
+    const rt::Latest<SimState>& state_sub;
+  };
+  // `max_torque_Nm` scales the HUD's torque; `budget_ns` is the latency budget.
+  VisualTask(const hal::VisualLinkConfig& link, const hal::VisualOrigin& origin, rt::Nanos budget_ns,
+             double max_torque_Nm, Io io);
+
+  void step(const rt::TickContext& ctx) noexcept override;
+
+  // The frame a state gives (before hal::complete_visual_frame).
+  hal::VisualFrame frame(const SimState& s) noexcept;
+
+  const hal::VisualLink& link() const noexcept { return link_; }
+  const hal::LatencyMonitor& latency() const noexcept { return latency_; }
+  // The first kMaxViolations frames over the budget (the monitor counts all).
+  static constexpr std::size_t kMaxViolations = 256;
+  std::span<const LatencyViolation> violations() const noexcept { return {violations_.data(), violation_count_}; }
+
+ private:
+  hal::VisualLink link_;
+  hal::LatencyMonitor latency_;
+  hal::VisualOrigin origin_;
+  double max_torque_Nm_;
+  Io io_;
+  std::array<LatencyViolation, kMaxViolations> violations_{};  // fixed storage
+  std::size_t violation_count_ = 0;
+  std::uint64_t seq_ = 0;
+};
+
+}  // namespace hsim::tasks

@@ -1,0 +1,276 @@
+#include "tasks/dynamics_task.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "afcs/afcs.hpp"
+#include "common/frames.hpp"
+#include "mission/ship_relative.hpp"
+#include "rt/time.hpp"
+
+namespace hsim::tasks {
+
+using frames::Vec3;
+
+namespace {
+void put(std::array<double, 3>& a, const Vec3& v) { a = {v.x(), v.y(), v.z()}; }
+void put(std::array<double, 4>& a, const frames::Quat& q) { a = {q.w(), q.x(), q.y(), q.z()}; }
+
+mission::AxisState axis_state(hal::ChannelState s) noexcept {
+  switch (s) {
+    case hal::ChannelState::kNoSource: return mission::AxisState::kNoSource;
+    case hal::ChannelState::kWaiting: return mission::AxisState::kWaiting;
+    case hal::ChannelState::kValid: return mission::AxisState::kValid;
+    case hal::ChannelState::kStale: return mission::AxisState::kStale;
+    case hal::ChannelState::kFailed: return mission::AxisState::kFailed;
+  }
+  return mission::AxisState::kNoSource;
+}
+
+mission::SelectionParams selection_params(const SimSetup& s) noexcept {
+  mission::SelectionParams p;
+  p.autopilot = s.scenario.autopilot;
+  p.takeover_threshold = s.takeover_threshold;
+  p.takeover_fade_s = s.takeover_fade_s;
+  for (std::size_t a = 0; a < hal::kAxisCount; ++a) {
+    const auto axis = static_cast<hal::Axis>(a);
+    p.travel[a] = hal::axis_max(axis) - hal::axis_min(axis);
+  }
+  return p;
+}
+}  // namespace
+
+DynamicsTask::DynamicsTask(const SimSetup& setup, Models models, const heli::State& start, const pilot::Trim& trim,
+                           std::uint8_t loader_device, Io io)
+    : setup_(setup),
+      models_(models),
+      trim_(trim),
+      loader_device_(loader_device),
+      human_sources_(setup.human_sources | (io.loader_inceptor_sub != nullptr ? 1U << loader_device : 0U)),
+      io_(io),
+      heli_state_(start),
+      monitor_(setup.ship.monitor, 0.0),
+      selector_(selection_params(setup), trim.stick),
+      judge_({setup.scenario.on_deck_hold_s, setup.scenario.duration_s}),
+      wind_ned_mps_(mission::wind_ned_mps(setup.scenario.wind_from_deg, setup.scenario.wind_speed_kt)) {
+  wheel_count_ = std::min(models.contact.leg_count(), wheels_body_m_.size());
+  for (std::size_t i = 0; i < wheel_count_; ++i) wheels_body_m_[i] = models.contact.leg(i).position_body_m;
+  // Fixed storage, sized here (off the periodic path).
+  if (io.inceptors_sub != nullptr) age_ = std::make_unique<hal::InputAgeMeter>(setup.inceptor_sources);
+}
+
+bool DynamicsTask::read_inceptors(hal::InceptorSample& is) const noexcept {
+  bool have = io_.inceptors_sub != nullptr && io_.inceptors_sub->read(is) != 0;
+  if (io_.loader_inceptor_sub != nullptr) {
+    hal::InceptorSample loader;
+    if (io_.loader_inceptor_sub->read(loader) != 0) {
+      hal::fill_missing(is, loader, loader_device_);
+      have = true;
+    }
+  }
+  return have;
+}
+
+mission::CockpitInput DynamicsTask::cockpit(const hal::InceptorSample& is) const noexcept {
+  mission::CockpitInput c;
+  for (std::size_t a = 0; a < hal::kAxisCount; ++a) {
+    const hal::AxisChannel& ch = is.axes[a];
+    c.axes[a].value = static_cast<double>(ch.value);
+    c.axes[a].state = axis_state(ch.state);
+    c.axes[a].human = ch.device < hal::kMaxDevices && ((human_sources_ >> ch.device) & 1U) != 0;
+  }
+  c.afcs_disengage = is.buttons_state == hal::ChannelState::kValid && is.pressed(hal::Button::kAfcsDisengage);
+  return c;
+}
+
+ControlsOut DynamicsTask::controls(const mission::Selection& sel, const hal::InceptorSample* is,
+                                   std::uint64_t tick) const noexcept {
+  ControlsOut c;
+  c.tick = tick;
+  c.stick = sel.stick;
+  c.human_in_control = sel.human_in_control;
+  // While a human flies: the cyclic's force-trim release and 4-way beep
+  // trim (from the rig or the loader) for the AFCS and the loader, and the
+  // inceptor fail-safe "hold_attitude" (the AFCS holds the attitude while
+  // the last controls are held).
+  if (sel.human_in_control && is != nullptr) {
+    if (is->buttons_state == hal::ChannelState::kValid) {
+      using hal::Button;
+      c.trim_release = is->pressed(Button::kTrimRelease);
+      const auto dir = [&](Button plus, Button minus) {
+        return static_cast<std::int8_t>(static_cast<int>(is->pressed(plus)) - static_cast<int>(is->pressed(minus)));
+      };
+      c.beep = {dir(Button::kBeepTrimFwd, Button::kBeepTrimAft), dir(Button::kBeepTrimRight, Button::kBeepTrimLeft)};
+    }
+    c.hold_attitude = is->failsafe == hal::FailSafe::kHoldAttitude;
+  }
+  return c;
+}
+
+void DynamicsTask::step(const rt::TickContext& ctx) noexcept {
+  const double dt = ctx.dt_s;
+  const double t = static_cast<double>(ctx.tick) * dt;
+  const bool real_clock = ctx.wake_time_ns != ctx.release_time_ns || ctx.release_time_ns > 1'000'000'000'000LL;
+
+  // 1. Inputs of this step: read once, at its start.
+  PilotOut po;
+  po.stick = trim_.stick;
+  io_.pilot_sub.read(po);
+  hal::InceptorSample is;
+  const bool have_inceptors = read_inceptors(is);
+  const std::int64_t read_ns = real_clock ? rt::monotonic_now() : 0;
+  const std::int64_t cpu0_ns = real_clock ? rt::thread_cpu_now() : 0;
+
+  // 2. Control selection.
+  const mission::CockpitInput cockpit_in = have_inceptors ? cockpit(is) : mission::CockpitInput{};
+  const mission::Selection sel = selector_.step(t, po.stick, have_inceptors ? &cockpit_in : nullptr);
+  std::uint64_t sample_seq = po.seq;
+  std::int64_t rx_ns = read_ns;  // the automatic pilot's sample is read as it is made
+  if (sel.from_inceptors) {
+    sample_seq = is.seq;
+    if (is.t_kernel_ns > 0) rx_ns = is.t_kernel_ns;
+  }
+  if (have_inceptors && read_ns != 0 && age_) age_->add(is, read_ns);
+  io_.controls_pub.publish(controls(sel, have_inceptors ? &is : nullptr, ctx.tick));
+  if (read_ns != 0 && mono_at_t0_ns_.load(std::memory_order_relaxed) == 0) {
+    // The release of tick k is at t0 + k dt on the real clock.
+    mono_at_t0_ns_.store(ctx.release_time_ns - std::llround(t * 1e9), std::memory_order_relaxed);
+  }
+
+  // 3. The AFCS mix and the rigging.
+  AfcsOut ao;
+  io_.afcs_sub.read(ao);
+  afcs::PilotInput pin;
+  pin.stick = sel.stick;
+  const std::array<double, 4> c = afcs::mix(setup_.afcs, pin, ao.trim, ao.series);
+  heli::Inputs in;
+  in.controls = heli::blade_angles(setup_.aircraft.rigging, {c[0], c[1], c[2], c[3]});
+
+  // 4. The ship and its deck; ground effect from the surface below the hub;
+  // contact with the deck, or with the sea (a ditching); the helicopter.
+  models_.ship.step(dt);
+  const common::DeckState deck = models_.ship.deck();
+  const common::BodyKinematics& body = heli_state_.body;
+  const mission::SurfaceBelow below =
+      mission::surface_below(body.point_position_ned(setup_.aircraft.main_rotor.hub_position_body_m), deck);
+  in.env.height_above_surface_m = std::max(below.radar_height_m, 0.1);
+  in.env.altitude_m = -body.position_ned_m.z();
+  in.env.wind_ned_mps = wind_ned_mps_;
+  const contact::Surface sea{contact::SurfaceKind::kSea, 0.0};
+  const contact::ContactResult cr = models_.contact.evaluate(contact_state_, body, deck, sea, dt);
+  in.external_force_body_N = cr.force_body_N;
+  in.external_moment_body_Nm = cr.moment_body_Nm;
+  tracker_.update(t, cr, body, deck);
+  const ship::MonitorOutput& mon = monitor_.update(deck, dt);
+  if (mon.period_closed && period_count_ < periods_.size()) periods_[period_count_++] = mon.closed;
+  heli::Outputs out;
+  const heli::Status status = models_.heli.step(heli_state_, in, dt, &out);
+
+  // 5. The new state.
+  SimState s;
+  s.tick = ctx.tick;
+  s.t_s = t + dt;
+  s.inceptor_seq = sample_seq;
+  if (sample_seq != seen_seq_ || ctx.tick == 0) {
+    seen_seq_ = sample_seq;
+    first_tick_ = ctx.tick;
+  }
+  s.inceptor_first_tick = first_tick_;
+  s.inceptor_read_ns = read_ns;
+  s.inceptor_rx_ns = read_ns != 0 ? rx_ns : 0;
+  assemble(s, out, deck, mon, cr);
+  s.controls = c;
+  s.pilot_stick = sel.stick;
+  s.afcs_series = ao.series;
+  s.afcs_trim = ao.trim;
+  s.blade_angles_rad = {in.controls.theta0_rad, in.controls.theta1c_rad, in.controls.theta1s_rad,
+                        in.controls.tail_collective_rad};
+  s.radar_height_m = below.radar_height_m;
+  s.pilot_phase = po.phase;
+  s.heli_status = static_cast<int>(status);
+  s.human_in_control = selector_.takeover().taken_over;
+  s.step_end_ns = real_clock ? rt::monotonic_now() : 0;
+  s.step_cpu_ns = real_clock ? rt::thread_cpu_now() - cpu0_ns : 0;
+  s.t_publish_ns = s.step_end_ns;
+  io_.state_pub.publish(s);
+  if (ctx.tick % static_cast<std::uint64_t>(setup_.record_every_ticks) == 0) io_.history_pub.push(HistoryRow{s});
+
+  // 6. The mission.
+  mission::StepFacts f;
+  f.t_s = s.t_s;
+  f.heli_status = status;
+  f.ditching = cr.ditching;
+  f.down_m = s.pos_ned_m[2];
+  f.legs_on_deck = s.legs_on_deck;
+  f.legs_total = s.legs_total;
+  f.wheel_height_over_deck_m = s.wheel_height_over_deck_m;
+  f.rel_x_m = s.rel_pos_m[0];
+  f.rel_y_m = s.rel_pos_m[1];
+  f.autopilot_waves_off = s.pilot_phase == static_cast<int>(pilot::Phase::kWaveOff);
+  f.human_in_control = s.human_in_control;
+  const MissionStatus& m = judge_.step(f, tracker_.metrics(), mon, selector_.takeover());
+  if (ctx.tick % 8 == 0 || m.finished) io_.mission_pub.publish(m);
+  if (m.finished && executive_ != nullptr) executive_->stop();
+}
+
+void DynamicsTask::assemble(SimState& s, const heli::Outputs& out, const common::DeckState& deck,
+                            const ship::MonitorOutput& mon, const contact::ContactResult& cr) const noexcept {
+  const common::BodyKinematics& b = heli_state_.body;
+  put(s.pos_ned_m, b.position_ned_m);
+  put(s.vel_ned_mps, b.velocity_ned_mps);
+  put(s.q_wb, b.q_world_body);
+  put(s.omega_body_radps, b.omega_body_radps);
+  const frames::Euler e = frames::euler_from_quat(b.q_world_body);
+  s.roll_rad = e.roll_rad;
+  s.pitch_rad = e.pitch_rad;
+  s.heading_rad = e.yaw_rad;
+  s.airspeed_mps = out.airspeed_mps;
+  s.climb_rate_mps = -b.velocity_ned_mps.z();
+  s.rotor_azimuth_rad = out.azimuth_rad;
+  s.rotor_speed_radps = out.rotor_speed_radps;
+  s.blade_count = setup_.aircraft.main_rotor.blade_count;
+  for (std::size_t i = 0; i < s.flap_rad.size() && i < static_cast<std::size_t>(heli::kMaxBlades); ++i) {
+    s.flap_rad[i] = out.flap_rad[i];
+  }
+  s.main_torque_Nm = out.main_rotor_torque_Nm;
+  s.total_power_W = out.total_shaft_power_W;
+  s.thrust_N = out.thrust_N;
+  put(s.specific_force_body_mps2, out.specific_force_body_mps2);
+  put(s.accel_body_mps2, out.accel_body_mps2);
+  put(s.alpha_body_radps2, out.alpha_body_radps2);
+  const ship::ShipState& ss = models_.ship.state();
+  s.ship_pos_ned_m = {ss.north_m, ss.east_m, 0.0};
+  s.ship_heading_rad = ss.heading_rad;
+  s.ship_speed_mps = std::hypot(ss.u_mps, ss.v_mps);
+  const frames::Euler se = models_.ship.attitude();
+  s.ship_roll_rad = se.roll_rad;
+  s.ship_pitch_rad = se.pitch_rad;
+  s.ship_heave_m = ss.wf[2];
+  put(s.spot_pos_ned_m, deck.spot_position_ned_m);
+  put(s.spot_vel_ned_mps, deck.spot_velocity_ned_mps);
+  put(s.q_deck, deck.q_world_deck);
+  s.deck_roll_deg = mon.roll_deg;
+  s.deck_pitch_deg = mon.pitch_deg;
+  s.deck_heave_rate_mps = mon.heave_rate_mps;
+  s.deck_energy_index = mon.energy_index;
+  s.deck_cue = mon.cue;
+  const mission::ShipRelative r =
+      mission::ship_relative(b, deck, ss, setup_.ship.deck.spot_ship_m, {wheels_body_m_.data(), wheel_count_});
+  put(s.rel_pos_m, r.rel_pos_m);
+  put(s.rel_vel_mps, r.rel_vel_mps);
+  s.wheel_height_over_deck_m = r.wheel_height_over_deck_m;
+  put(s.mean_rel_pos_m, r.mean_rel_pos_m);
+  put(s.mean_rel_vel_mps, r.mean_rel_vel_mps);
+  s.wheel_height_over_mean_deck_m = r.wheel_height_over_mean_deck_m;
+  s.legs_on_deck = static_cast<int>(cr.legs_on_deck);
+  s.legs_total = static_cast<int>(cr.leg_count);
+  s.ditching = cr.ditching;
+  put(s.contact_force_body_N, cr.force_body_N);
+}
+
+double DynamicsTask::sim_time_of(std::int64_t monotonic_ns) const noexcept {
+  const std::int64_t t0 = mono_at_t0_ns_.load(std::memory_order_relaxed);
+  return t0 == 0 ? std::nan("") : static_cast<double>(monotonic_ns - t0) * 1e-9;
+}
+
+}  // namespace hsim::tasks

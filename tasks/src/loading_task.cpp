@@ -1,0 +1,117 @@
+#include "tasks/loading_task.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "rt/time.hpp"
+
+namespace hsim::tasks {
+
+LoadingTask::LoadingTask(const config::LoadingConfig& c, double tick_s, bool open_link, bool backdriven,
+                         const std::array<double, 4>& trim_stick, Io io)
+    : cfg_(c),
+      divisor_(divisor_for(c.link.rate_hz, tick_s)),
+      real_clock_(open_link),
+      backdriven_(backdriven),
+      io_(io),
+      source_(travel(c), static_cast<std::int64_t>(std::llround(c.link.timeout_s * 1e9))),
+      // The loader reports at least every 20 ms (docs/control-loading.md).
+      hub_(hal::LoaderInceptorSource::rig_spec(20.0, 50.0, 500.0)),
+      trim_stick_(trim_stick),
+      centre_(trim_stick) {
+  if (!open_link) return;
+  if (std::string e = source_.open(c.link.host, c.link.port); !e.empty()) {
+    throw std::runtime_error(fmt::format("control loader at {}:{}: {}", c.link.host, c.link.port, e));
+  }
+  report_.link_open = true;
+}
+
+std::uint32_t LoadingTask::divisor_for(double rate_hz, double tick_s) noexcept {
+  const double tick_hz = 1.0 / tick_s;
+  auto d = static_cast<std::uint32_t>(std::max(1L, std::lround(tick_hz / rate_hz)));
+  while (d > 1 && tick_hz / d < 50.0) --d;
+  while (tick_hz / d > 400.0) ++d;
+  return d;
+}
+
+std::array<hal::LoaderTravel, hal::kLoaderAxes> LoadingTask::travel(const config::LoadingConfig& c) noexcept {
+  std::array<hal::LoaderTravel, hal::kLoaderAxes> t{};
+  for (std::size_t i = 0; i < hal::kLoaderAxes; ++i) t[i] = {c.params.axes[i].min_m, c.params.axes[i].max_m};
+  return t;
+}
+
+void LoadingTask::step(const rt::TickContext& ctx) noexcept {
+  const std::int64_t now = real_clock_ ? rt::monotonic_now() : ctx.release_time_ns;
+  AfcsOut ao;
+  io_.afcs_sub.read(ao);
+  ControlsOut c;
+  c.stick = trim_stick_;
+  io_.controls_sub.read(c);
+  // The spring centre. With back-driven sticks: the AFCS parallel trim
+  // (which follows the stick while the force-trim release is held). With
+  // spring-centred ones (additive trim): while the automatic pilot flies,
+  // its stick plus the trim (the loader shows what it does); while a human
+  // flies (the loader's or the rig's sticks fly the aircraft), the stick's
+  // own centre, the trim position of the start, moved to the stick while
+  // the cyclic's force-trim release is held.
+  const bool human = c.human_in_control;
+  const bool release = human && c.trim_release;
+  hal::LoaderCommand cmd;
+  std::array<double, hal::kLoaderAxes> centre_norm{};
+  for (std::size_t i = 0; i < hal::kLoaderAxes; ++i) {
+    if (release && i < 2) centre_[i] = c.stick[i];
+    const double trim_norm = backdriven_ ? ao.trim[i] : (human ? centre_[i] : c.stick[i] + ao.trim[i]);
+    centre_norm[i] = trim_norm;
+    const loading::AxisParams& a = cfg_.params.axes[i];
+    hal::LoaderAxisCommand& ax = cmd.axis[i];
+    report_.trim_command_m[i] = source_.to_metres(i, trim_norm);
+    ax.trim_m = static_cast<float>(report_.trim_command_m[i]);
+    ax.gradient_N_per_m = static_cast<float>(a.gradient_N_per_m);
+    ax.breakout_N = static_cast<float>(a.breakout_N);
+    ax.friction_N = static_cast<float>(a.friction_N);
+    ax.damping_Ns_per_m = static_cast<float>(a.damping_Ns_per_m);
+  }
+  LoadingReport& r = report_;
+  if (r.link_open) {
+    if (source_.link().send(cmd, now)) ++r.commands_sent;
+    else ++r.send_errors;
+  }
+  hal::SourceOutput out;
+  hub_.set_connected(0, r.link_open, now);  // a link that is open but silent goes stale
+  source_.poll(out, now);
+  hub_.merge(0, out, now);
+  hub_.update(now);
+  // An axis flies only once the loader has brought its stick to the spring
+  // centre (within 2% of its travel): until then it reads as waiting, so
+  // the aircraft keeps its trim while the loader moves from where it was.
+  hal::InceptorSample sample = hub_.sample();
+  for (std::size_t i = 0; i < hal::kLoaderAxes; ++i) {
+    hal::AxisChannel& ch = sample.axes[i];
+    if (!aligned_[i] && ch.state == hal::ChannelState::kValid) {
+      const auto axis = static_cast<hal::Axis>(i);
+      const double travel = hal::axis_max(axis) - hal::axis_min(axis);
+      aligned_[i] = std::abs(static_cast<double>(ch.value) - centre_norm[i]) <= 0.02 * travel;
+    }
+    if (!aligned_[i] && ch.state != hal::ChannelState::kNoSource) ch.state = hal::ChannelState::kWaiting;
+  }
+  io_.loader_inceptor_pub.publish(sample);
+
+  ++r.steps;
+  r.reports = source_.reports();
+  const hal::LoaderInceptorSample& l = source_.last();
+  r.link_fresh = !l.stale;
+  r.loader_status = l.loader_status;
+  std::uint64_t stale = 0;
+  for (std::size_t i = 0; i < hal::kAxisCount; ++i) stale += hub_.counters().stale[i];
+  r.stale_transitions = stale;
+  for (std::size_t i = 0; i < hal::kLoaderAxes; ++i) {
+    r.position_m[i] = l.position_m[i];
+    r.reported_trim_m[i] = l.trim_m[i];
+  }
+  io_.loading_report_pub.publish(r);
+}
+
+}  // namespace hsim::tasks

@@ -1,0 +1,127 @@
+#include "tasks/motion_task.hpp"
+
+#include <time.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "common/frames.hpp"
+#include "rt/time.hpp"
+
+namespace hsim::tasks {
+
+using frames::Quat;
+using frames::Vec3;
+
+namespace {
+void sleep_until_ns(std::int64_t t) noexcept {
+  timespec ts{};
+  ts.tv_sec = static_cast<time_t>(t / 1'000'000'000);
+  ts.tv_nsec = static_cast<long>(t % 1'000'000'000);
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+  }
+}
+}  // namespace
+
+MotionTask::MotionTask(const config::MotionConfig& c, double tick_s, bool open_link, Io io)
+    : cfg_(c), drive_(c.params), real_clock_(open_link), io_(io), divisor_(c.divisor), period_s_(tick_s * c.divisor) {
+  if (!open_link) return;
+  const double task_rate_hz = 1.0 / period_s_;
+  if (c.output.rate_hz > task_rate_hz * (1.0 + 1e-9)) {
+    throw std::runtime_error(fmt::format(
+        "motion.output.rate_hz: {:.1f} Hz is above the motion task rate {:.1f} Hz (divisor {}); lower it or set "
+        "motion.divisor = 1",
+        c.output.rate_hz, task_rate_hz, c.divisor));
+  }
+  hal::MotionSenderConfig sc;
+  sc.frame = c.output.kind == "frame";
+  sc.frame_format = c.output.frame_format;
+  sc.host = c.output.host;
+  sc.port = c.output.port;
+  sc.rate_hz = c.output.rate_hz;
+  sc.task_rate_hz = task_rate_hz;
+  sc.min_length_m = c.params.geometry.min_length_m;
+  sc.max_length_m = c.params.geometry.max_length_m;
+  sc.pose_range_m = c.output.pose_range_m;
+  sc.pose_range_rad = c.output.pose_range_rad;
+  if (std::string e = sender_.open(sc); !e.empty()) {
+    throw std::runtime_error(fmt::format("motion output to {}:{}: {}", sc.host, sc.port, e));
+  }
+  report_.link_open = true;
+}
+
+void MotionTask::step(const rt::TickContext& ctx) noexcept {
+  run(false, real_clock_ ? rt::monotonic_now() : ctx.release_time_ns);
+}
+
+const motion::MotionOutput& MotionTask::run(bool quit, std::int64_t now_ns) noexcept {
+  SimState s;
+  const std::uint64_t n = io_.state_sub.read(s);
+  motion::MotionInput& in = in_;
+  in.fresh_state = n != 0 && n != last_publication_ && !quit;
+  if (in.fresh_state) {
+    last_publication_ = n;
+    in.vehicle.body.q_world_body = Quat(s.q_wb[0], s.q_wb[1], s.q_wb[2], s.q_wb[3]);
+    in.vehicle.body.omega_body_radps = Vec3(s.omega_body_radps[0], s.omega_body_radps[1], s.omega_body_radps[2]);
+    in.vehicle.accel_body_mps2 = Vec3(s.accel_body_mps2[0], s.accel_body_mps2[1], s.accel_body_mps2[2]);
+    in.vehicle.alpha_body_radps2 = Vec3(s.alpha_body_radps2[0], s.alpha_body_radps2[1], s.alpha_body_radps2[2]);
+  }
+  in.command.power = true;
+  in.command.engage = cfg_.engage_at_start && !quit;
+  in.command.quit = quit;
+  const motion::SafetyState before = drive_.output().state;
+  const motion::MotionOutput& o = drive_.step(in, period_s_);
+
+  hal::MotionSample ms;
+  ms.output_enabled = o.output_enabled;
+  ms.state = static_cast<std::uint8_t>(o.state);
+  ms.length_m = o.length_m;
+  ms.pose = o.pose.as_array();
+  if (report_.link_open) sender_.step(ms, now_ns);
+
+  MotionReport& r = report_;
+  ++r.steps;
+  r.state = o.state;
+  r.park_reason = o.park_reason;
+  r.status = o.status;
+  r.frames_sent = sender_.sent();
+  r.send_errors = sender_.send_errors();
+  const double t_s = static_cast<double>(r.steps) * period_s_;
+  if (in.fresh_state) r.last_fresh_s = t_s;
+  else ++r.stale_steps;
+  if (before != motion::SafetyState::kParking && o.state == motion::SafetyState::kParking &&
+      o.park_reason == motion::ParkReason::kWatchdog) {
+    ++r.watchdog_parks;
+    r.watchdog_park_s = t_s;
+  }
+  if (o.shaper_limited) ++r.limited_steps;
+  if (o.state == motion::SafetyState::kEngaged) r.engaged_s += period_s_;
+  for (std::size_t i = 0; i < 6; ++i) {
+    r.max_speed_mps = std::max(r.max_speed_mps, std::abs(o.velocity_mps[i]));
+    r.max_accel_mps2 = std::max(r.max_accel_mps2, std::abs(o.accel_mps2[i]));
+  }
+  r.length_m = o.length_m;
+  r.pose = ms.pose;
+  io_.motion_report_pub.publish(r);
+  return o;
+}
+
+motion::SafetyState MotionTask::park(double max_wait_s) noexcept {
+  if (!real_clock_) return report_.state;
+  const auto period_ns = static_cast<std::int64_t>(std::llround(period_s_ * 1e9));
+  std::int64_t next = rt::monotonic_now();
+  const std::int64_t deadline = next + static_cast<std::int64_t>(max_wait_s * 1e9);
+  for (;;) {
+    next += period_ns;
+    sleep_until_ns(next);
+    const motion::MotionOutput& o = run(true, rt::monotonic_now());
+    if (o.state == motion::SafetyState::kOff || o.state == motion::SafetyState::kFault) return o.state;
+    if (rt::monotonic_now() >= deadline) return o.state;
+  }
+}
+
+}  // namespace hsim::tasks

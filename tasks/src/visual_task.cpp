@@ -1,0 +1,83 @@
+#include "tasks/visual_task.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/units.hpp"
+#include "rt/time.hpp"
+
+namespace hsim::tasks {
+
+namespace {
+hal::LandingCue hud_cue(ship::LandingCue c) noexcept {
+  switch (c) {
+    case ship::LandingCue::kGreen: return hal::LandingCue::kGo;
+    case ship::LandingCue::kAmber: return hal::LandingCue::kCaution;
+    case ship::LandingCue::kRed: break;
+  }
+  return hal::LandingCue::kNoGo;
+}
+}  // namespace
+
+VisualTask::VisualTask(const hal::VisualLinkConfig& link, const hal::VisualOrigin& origin, rt::Nanos budget_ns,
+                       double max_torque_Nm, Io io)
+    : link_(link), latency_(budget_ns), origin_(origin), max_torque_Nm_(max_torque_Nm), io_(io) {}
+
+hal::VisualFrame VisualTask::frame(const SimState& s) noexcept {
+  hal::VisualFrame f;
+  f.seq = ++seq_;
+  f.tick = s.tick;
+  f.sim_time_s = s.t_s;
+  f.inceptor_seq = s.inceptor_seq;
+  f.inceptor_first_tick = s.inceptor_first_tick;
+  f.t.inceptor_rx_ns = s.inceptor_rx_ns;
+  f.t.dynamics_read_ns = s.inceptor_read_ns;
+  f.t.dynamics_end_ns = s.step_end_ns;
+  f.t.dynamics_cpu_ns = s.step_cpu_ns;
+  f.t.visual_start_ns = s.step_end_ns != 0 ? rt::monotonic_now() : 0;
+  hal::VisualHeli& h = f.heli;
+  h.position_ned_m = s.pos_ned_m;
+  h.q_world_body = s.q_wb;
+  h.velocity_ned_mps = s.vel_ned_mps;
+  h.omega_body_radps = s.omega_body_radps;
+  h.specific_force_body_mps2 = s.specific_force_body_mps2;
+  h.rotor_azimuth_rad = s.rotor_azimuth_rad;
+  h.rotor_omega_radps = s.rotor_speed_radps;
+  h.blade_count = static_cast<std::uint32_t>(std::min(s.blade_count, 8));
+  for (std::size_t i = 0; i < h.blade_count; ++i) h.blade_flap_rad[i] = s.flap_rad[i];
+  // The pilot's inceptor positions (docs/hsim-visual.md: longitudinal aft
+  // positive, the simulator's forward positive).
+  h.cyclic_longitudinal = -s.pilot_stick[0];
+  h.cyclic_lateral = s.pilot_stick[1];
+  h.collective = s.pilot_stick[2];
+  h.pedals = s.pilot_stick[3];
+  h.weight_on_wheels = s.legs_on_deck > 0;
+  hal::VisualShip& sh = f.ship;
+  sh.position_ned_m = s.ship_pos_ned_m;
+  sh.q_world_ship = s.q_deck;
+  sh.spot_position_ned_m = s.spot_pos_ned_m;
+  sh.spot_velocity_ned_mps = s.spot_vel_ned_mps;
+  sh.velocity_ned_mps = {s.ship_speed_mps * std::cos(s.ship_heading_rad), s.ship_speed_mps * std::sin(s.ship_heading_rad), 0.0};
+  hal::VisualHud& hud = f.hud;
+  hud.airspeed_mps = s.airspeed_mps;
+  hud.radar_height_m = s.radar_height_m;
+  hud.torque_fraction = s.main_torque_Nm / max_torque_Nm_;
+  hud.deck_roll_rad = s.deck_roll_deg * units::kRadPerDeg;
+  hud.deck_pitch_rad = s.deck_pitch_deg * units::kRadPerDeg;
+  hud.landing_cue = hud_cue(s.deck_cue);
+  return f;
+}
+
+void VisualTask::step(const rt::TickContext&) noexcept {
+  SimState s;
+  if (io_.state_sub.read(s) == 0) return;
+  hal::VisualFrame f = frame(s);
+  hal::complete_visual_frame(f, origin_);
+  const hal::VisualSendResult r = link_.send(f);
+  if (f.t.dynamics_end_ns != 0) {
+    const hal::LatencyFrame lf = latency_.add(f, r.first_send_end_ns);
+    if (lf.violation && violation_count_ < violations_.size()) violations_[violation_count_++] = {s.tick, s.t_s, lf};
+  }
+}
+
+}  // namespace hsim::tasks
