@@ -20,7 +20,7 @@
 #include "commands.hpp"
 #include "config/ship_config.hpp"
 #include "config/toml_reader.hpp"
-#include "plot.hpp"
+#include "gnuplot.hpp"
 #include "ship/deck_monitor.hpp"
 #include "ship/ship_model.hpp"
 
@@ -80,7 +80,7 @@ void run_sea(const Options& o) {
   // The ship steers north; the waves travel toward the relative heading
   // (180 = head sea, 0 = following sea, 90 = waves from port toward starboard).
   sp.toward_deg = o.wave_heading_deg;
-  if (std::string_view e = sp.validate(); !e.empty()) throw std::runtime_error(std::string("sea: ") + std::string(e));
+  if (const auto e = sp.validate()) throw std::runtime_error("sea: " + e->text());
 
   const ship::Sea sea(sp);
   ship::ShipModel model(params, sea);

@@ -113,8 +113,7 @@ MotionConfig read_motion(const Section& m) {
     out.pose_range_m = o->number_or("pose_range_m", out.pose_range_m, Range::positive());
     out.pose_range_rad = deg_to_rad(o->number_or("pose_range_deg", units::rad_to_deg(out.pose_range_rad), Range::positive()));
   }
-  const std::string err = motion::validate(p);
-  if (!err.empty()) m.fail_here(err);
+  if (const auto err = motion::validate(p)) m.fail_here(err->text());
   return c;
 }
 
@@ -140,8 +139,7 @@ void read_axis(const Section& s, loading::AxisParams& a) {
     a.detents[i].force_N = d[i].number("force_N", Range::non_negative());
     a.detents[i].width_m = d[i].number("width_m", Range::positive());
   }
-  const std::string err = loading::validate(a);
-  if (!err.empty()) s.fail_here(err);
+  if (const auto err = loading::validate(a)) s.fail_here(err->text());
 }
 }  // namespace
 

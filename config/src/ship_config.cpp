@@ -157,7 +157,7 @@ ship::RaoTable load_rao_csv(const std::string& path) {
         if (seen[(iw * nh + ih) * ship::kDofs + static_cast<std::size_t>(d)] == 0)
           throw ConfigError(path, ln, "", fmt::format("incomplete grid: no {} at {} rad/s, {} deg", ship::kDofNames[d],
                                                       t.omega_radps[iw], t.heading_deg[ih]));
-  if (std::string e = t.validate(); !e.empty()) throw ConfigError(path, ln, "", e);
+  if (auto e = t.validate()) throw ConfigError(path, ln, "", e->text());
   return t;
 }
 
@@ -275,7 +275,7 @@ ship::Params load_ship(const std::string& path) {
     p.rao = ship::default_closed_form_table(p);
   }
   doc.finish();
-  if (std::string e = p.validate(); !e.empty()) root.fail_here(e);
+  if (auto e = p.validate()) root.fail_here(e->text());
   return p;
 }
 

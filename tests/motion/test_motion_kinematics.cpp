@@ -47,7 +47,7 @@ TEST(HeadCue, CentripetalAndTangentialTerms) {
 
 TEST(Stewart, DefaultGeometryIsSymmetricAndMidStroke) {
   const MotionParams p = default_motion_params();
-  EXPECT_EQ(validate(p), "");
+  EXPECT_FALSE(validate(p));
   const StewartKinematics k(p.geometry);
   const Lengths n = k.neutral_lengths();
   // Six equal legs at neutral (3-fold symmetry + mirror): 1e-12 m; neutral is mid-stroke by construction.

@@ -441,8 +441,9 @@ TEST(Step, NonFiniteBecomesStatus) {
 }
 
 TEST(Params, DefaultFrigateIsValid) {
-  EXPECT_EQ(frigate().validate(), "");
+  EXPECT_FALSE(frigate().validate());
   Params p = frigate();
   p.hull.gm_transverse_m = -1.0;
-  EXPECT_NE(p.validate().find("gm_transverse_m"), std::string::npos);
+  ASSERT_TRUE(p.validate());
+  EXPECT_NE(p.validate()->text().find("gm_transverse_m"), std::string::npos);
 }

@@ -27,7 +27,7 @@ void write(const std::string& path, const std::string& text) { std::ofstream(pat
 TEST(ShipConfig, FrigateFileMatchesTheBuiltInDefault) {
   const ship::Params p = config::load_ship(source("config/ship/frigate.toml"));
   const ship::Params d = ship::default_frigate();
-  EXPECT_EQ(p.validate(), "");
+  EXPECT_FALSE(p.validate());
   EXPECT_DOUBLE_EQ(p.hull.main.length_pp_m, 135.0);
   EXPECT_DOUBLE_EQ(p.hull.main.beam_m, 19.7);
   EXPECT_DOUBLE_EQ(p.hull.displacement_kg, 6.7e6);

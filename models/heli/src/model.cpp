@@ -113,7 +113,7 @@ const char* to_string(Status s) noexcept {
 }
 
 Model::Model(Params params) : p_(std::move(params)) {
-  if (auto err = validate(p_)) throw std::invalid_argument(err->key + ": " + err->reason);
+  if (auto err = validate(p_)) throw std::invalid_argument(err->text());
   const MainRotor& m = p_.main_rotor;
   const int ns = m.stations;
   const double span = m.radius_m - m.root_cutout_m;

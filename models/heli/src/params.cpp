@@ -38,7 +38,7 @@ PilotControls pilot_controls(const Rigging& r, const BladeAngles& a) noexcept {
   return p;
 }
 
-std::optional<ParamError> validate(const Params& p) {
+common::Validation validate(const Params& p) {
   const auto bad = [](std::string key, std::string why) { return std::optional<ParamError>(ParamError{std::move(key), std::move(why)}); };
   const Fuselage& f = p.fuselage;
   const MainRotor& m = p.main_rotor;

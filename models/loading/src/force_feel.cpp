@@ -6,22 +6,23 @@
 
 namespace hsim::loading {
 
-std::string validate(const AxisParams& p) {
+common::Validation validate(const AxisParams& p) {
   const std::string k = p.name + ".";
-  if (!(p.max_m > p.min_m)) return k + "max_m: must be > min_m";
-  if (!(p.gradient_N_per_m >= 0.0)) return k + "gradient_N_per_m: must be >= 0";
-  if (!(p.breakout_N >= 0.0)) return k + "breakout_N: must be >= 0";
-  if (!(p.breakout_width_m > 0.0)) return k + "breakout_width_mm: must be > 0";
-  if (!(p.friction_N >= 0.0)) return k + "friction_N: must be >= 0";
-  if (!(p.damping_Ns_per_m >= 0.0)) return k + "damping_Ns_per_m: must be >= 0";
-  if (!(p.mass_kg > 0.0)) return k + "mass_kg: must be > 0";
+  const auto bad = [&](const char* key, const char* why) { return common::ParamError{k + key, why}; };
+  if (!(p.max_m > p.min_m)) return bad("max_m", "must be > min_m");
+  if (!(p.gradient_N_per_m >= 0.0)) return bad("gradient_N_per_m", "must be >= 0");
+  if (!(p.breakout_N >= 0.0)) return bad("breakout_N", "must be >= 0");
+  if (!(p.breakout_width_m > 0.0)) return bad("breakout_width_mm", "must be > 0");
+  if (!(p.friction_N >= 0.0)) return bad("friction_N", "must be >= 0");
+  if (!(p.damping_Ns_per_m >= 0.0)) return bad("damping_Ns_per_m", "must be >= 0");
+  if (!(p.mass_kg > 0.0)) return bad("mass_kg", "must be > 0");
   if (!(p.soft_stop_margin_m >= 0.0 && 2.0 * p.soft_stop_margin_m < p.max_m - p.min_m))
-    return k + "soft_stop_margin_m: must be >= 0 and leave travel";
-  if (!(p.soft_stop_gradient_N_per_m >= 0.0)) return k + "soft_stop_gradient_N_per_m: must be >= 0";
-  if (!(p.trim_rate_mps >= 0.0)) return k + "trim_rate_mps: must be >= 0";
-  if (p.detent_count > p.detents.size()) return k + "detent: at most 4";
+    return bad("soft_stop_margin_m", "must be >= 0 and leave travel");
+  if (!(p.soft_stop_gradient_N_per_m >= 0.0)) return bad("soft_stop_gradient_N_per_m", "must be >= 0");
+  if (!(p.trim_rate_mps >= 0.0)) return bad("trim_rate_mps", "must be >= 0");
+  if (p.detent_count > p.detents.size()) return bad("detent", "at most 4");
   for (std::size_t i = 0; i < p.detent_count; ++i)
-    if (!(p.detents[i].width_m > 0.0)) return k + "detent.width_m: must be > 0";
+    if (!(p.detents[i].width_m > 0.0)) return bad("detent.width_m", "must be > 0");
   return {};
 }
 

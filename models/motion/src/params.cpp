@@ -55,11 +55,11 @@ MotionParams default_motion_params() {
 }
 
 namespace {
-std::string bad(const std::string& key, const std::string& what) { return key + ": " + what; }
+common::ParamError bad(const std::string& key, const std::string& what) { return {key, what}; }
 bool pos(double v) { return std::isfinite(v) && v > 0.0; }
 }  // namespace
 
-std::string validate(const MotionParams& p) {
+common::Validation validate(const MotionParams& p) {
   static const char* axis[3] = {"x", "y", "z"};
   static const char* rot[3] = {"roll", "pitch", "yaw"};
   for (std::size_t i = 0; i < 3; ++i) {

@@ -141,24 +141,25 @@ Complex RaoTable::at(int dof, double omega, double heading) const noexcept {
   return sign * r;
 }
 
-std::string RaoTable::validate() const {
-  if (omega_radps.empty()) return "no frequencies";
-  if (heading_deg.empty()) return "no headings";
+common::Validation RaoTable::validate() const {
+  using common::ParamError;
+  if (omega_radps.empty()) return ParamError{"omega_radps", "no frequencies"};
+  if (heading_deg.empty()) return ParamError{"heading_deg", "no headings"};
   for (std::size_t i = 0; i < omega_radps.size(); ++i) {
-    if (!(omega_radps[i] > 0.0) || !std::isfinite(omega_radps[i])) return "frequency " + std::to_string(omega_radps[i]) + " must be > 0";
-    if (i > 0 && !(omega_radps[i] > omega_radps[i - 1])) return "frequencies must be strictly ascending";
+    if (!(omega_radps[i] > 0.0) || !std::isfinite(omega_radps[i])) return ParamError{"omega_radps", "frequency " + std::to_string(omega_radps[i]) + " must be > 0"};
+    if (i > 0 && !(omega_radps[i] > omega_radps[i - 1])) return ParamError{"omega_radps", "frequencies must be strictly ascending"};
   }
   for (std::size_t i = 0; i < heading_deg.size(); ++i) {
-    if (!(heading_deg[i] >= 0.0 && heading_deg[i] < 360.0)) return "heading " + std::to_string(heading_deg[i]) + " must be in [0, 360)";
-    if (i > 0 && !(heading_deg[i] > heading_deg[i - 1])) return "headings must be strictly ascending";
+    if (!(heading_deg[i] >= 0.0 && heading_deg[i] < 360.0)) return ParamError{"heading_deg", "heading " + std::to_string(heading_deg[i]) + " must be in [0, 360)"};
+    if (i > 0 && !(heading_deg[i] > heading_deg[i - 1])) return ParamError{"heading_deg", "headings must be strictly ascending"};
   }
   for (int d = 0; d < kDofs; ++d) {
     const auto& v = value[static_cast<std::size_t>(d)];
     if (v.size() != omega_radps.size() * heading_deg.size())
-      return std::string(kDofNames[d]) + ": " + std::to_string(v.size()) + " values, expected " +
-             std::to_string(omega_radps.size() * heading_deg.size());
+      return ParamError{kDofNames[d], std::to_string(v.size()) + " values, expected " +
+                                          std::to_string(omega_radps.size() * heading_deg.size())};
     for (const Complex& c : v)
-      if (!std::isfinite(c.real()) || !std::isfinite(c.imag())) return std::string(kDofNames[d]) + ": non-finite value";
+      if (!std::isfinite(c.real()) || !std::isfinite(c.imag())) return ParamError{kDofNames[d], "non-finite value"};
   }
   return {};
 }

@@ -97,15 +97,16 @@ bool SeaParams::from_sea_state(int sea_state, SeaParams& out) noexcept {
   return true;
 }
 
-std::string_view SeaParams::validate() const noexcept {
-  if (!(hs_m >= 0.0 && hs_m < 30.0)) return "hs_m must be in [0, 30)";
-  if (!(tp_s > 1.0 && tp_s < 40.0)) return "tp_s must be in (1, 40)";
-  if (!(gamma >= 1.0 && gamma <= 10.0)) return "gamma must be in [1, 10]";
-  if (!(spreading_s >= 0.0 && spreading_s <= 100.0)) return "spreading_s must be in [0, 100]";
-  if (n_frequencies < 1 || n_frequencies > 10000) return "n_frequencies must be in [1, 10000]";
-  if (n_directions < 1 || n_directions > 1000) return "n_directions must be in [1, 1000]";
-  if (!(omega_min_over_peak > 0.0 && omega_min_over_peak < omega_max_over_peak)) return "frequency band is empty";
-  if (!std::isfinite(toward_deg)) return "toward_deg must be finite";
+common::Validation SeaParams::validate() const {
+  using common::ParamError;
+  if (!(hs_m >= 0.0 && hs_m < 30.0)) return ParamError{"hs_m", "must be in [0, 30)"};
+  if (!(tp_s > 1.0 && tp_s < 40.0)) return ParamError{"tp_s", "must be in (1, 40)"};
+  if (!(gamma >= 1.0 && gamma <= 10.0)) return ParamError{"gamma", "must be in [1, 10]"};
+  if (!(spreading_s >= 0.0 && spreading_s <= 100.0)) return ParamError{"spreading_s", "must be in [0, 100]"};
+  if (n_frequencies < 1 || n_frequencies > 10000) return ParamError{"n_frequencies", "must be in [1, 10000]"};
+  if (n_directions < 1 || n_directions > 1000) return ParamError{"n_directions", "must be in [1, 1000]"};
+  if (!(omega_min_over_peak > 0.0 && omega_min_over_peak < omega_max_over_peak)) return ParamError{"", "frequency band is empty"};
+  if (!std::isfinite(toward_deg)) return ParamError{"toward_deg", "must be finite"};
   return {};
 }
 

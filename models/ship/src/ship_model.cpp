@@ -26,36 +26,37 @@ RollOscillator Params::roll_oscillator() const noexcept {
   return r;
 }
 
-std::string Params::validate() const {
+common::Validation Params::validate() const {
+  using common::ParamError;
   auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
   auto nonneg = [](double v) { return v >= 0.0 && std::isfinite(v); };
   const HullParticulars& m = hull.main;
-  if (!positive(m.length_pp_m)) return "hull.length_pp_m: must be > 0";
-  if (!positive(m.beam_m)) return "hull.beam_m: must be > 0";
-  if (!positive(m.draught_m)) return "hull.draught_m: must be > 0";
-  if (!(m.block_coefficient > 0.2 && m.block_coefficient <= 1.0)) return "hull.block_coefficient: must be in (0.2, 1]";
-  if (!positive(hull.displacement_kg)) return "hull.displacement_t: must be > 0";
-  if (!positive(hull.gm_transverse_m)) return "hull.gm_transverse_m: must be > 0 (an unstable ship cannot be simulated linearly)";
-  if (!positive(hull.kxx_m) || !positive(hull.kyy_m) || !positive(hull.kzz_m)) return "hull: radii of gyration must be > 0";
-  if (!nonneg(roll.added_inertia_fraction)) return "roll.added_inertia_fraction: must be >= 0";
-  if (!(roll.damping_ratio >= 0.0 && roll.damping_ratio < 1.0)) return "roll.damping_ratio: must be in [0, 1)";
+  if (!positive(m.length_pp_m)) return ParamError{"hull.length_pp_m", "must be > 0"};
+  if (!positive(m.beam_m)) return ParamError{"hull.beam_m", "must be > 0"};
+  if (!positive(m.draught_m)) return ParamError{"hull.draught_m", "must be > 0"};
+  if (!(m.block_coefficient > 0.2 && m.block_coefficient <= 1.0)) return ParamError{"hull.block_coefficient", "must be in (0.2, 1]"};
+  if (!positive(hull.displacement_kg)) return ParamError{"hull.displacement_t", "must be > 0"};
+  if (!positive(hull.gm_transverse_m)) return ParamError{"hull.gm_transverse_m", "must be > 0 (an unstable ship cannot be simulated linearly)"};
+  if (!positive(hull.kxx_m) || !positive(hull.kyy_m) || !positive(hull.kzz_m)) return ParamError{"hull", "radii of gyration must be > 0"};
+  if (!nonneg(roll.added_inertia_fraction)) return ParamError{"roll.added_inertia_fraction", "must be >= 0"};
+  if (!(roll.damping_ratio >= 0.0 && roll.damping_ratio < 1.0)) return ParamError{"roll.damping_ratio", "must be in [0, 1)"};
   for (double v : {man.surge_added_mass_fraction, man.sway_added_mass_fraction, man.yaw_added_inertia_fraction,
                    man.surge_damping_lin_Nspm, man.surge_damping_quad_Ns2pm2, man.sway_damping_lin_Nspm,
                    man.sway_damping_quad_Ns2pm2, man.yaw_damping_lin_Nmsprad, man.yaw_damping_quad_Nms2prad2,
                    man.rudder_yaw_moment_Nms2pm2prad, man.thrust_astern_max_N})
-    if (!nonneg(v)) return "manoeuvring: coefficients must be >= 0";
+    if (!nonneg(v)) return ParamError{"manoeuvring", "coefficients must be >= 0"};
   if (!(man.sway_damping_lin_Nspm > 0.0 && man.yaw_damping_lin_Nmsprad > 0.0 && man.surge_damping_lin_Nspm > 0.0))
-    return "manoeuvring: linear damping must be > 0 (the ship must come to rest)";
-  if (!positive(man.rudder_max_deg) || man.rudder_max_deg > 45.0) return "rudder.max_deg: must be in (0, 45]";
-  if (!positive(man.rudder_rate_degps)) return "rudder.rate_degps: must be > 0";
-  if (!positive(man.thrust_max_N)) return "propulsion.thrust_max_N: must be > 0";
-  if (!positive(man.thrust_rate_Nps)) return "propulsion.thrust_rate_Nps: must be > 0";
-  if (!positive(autopilot.design_speed_mps)) return "autopilot.design_speed_kt: must be > 0";
-  if (!(deck.x_aft_m < deck.x_fwd_m) || !positive(deck.half_width_m)) return "deck: rectangle is empty";
-  if (!(waves.update_interval_s >= 1e-3 && waves.update_interval_s <= 1.0)) return "waves.update_interval_s: must be in [0.001, 1]";
-  if (!(waves.coefficient_refresh_s >= waves.update_interval_s)) return "waves.coefficient_refresh_s: must be >= update_interval_s";
-  if (const char* e = monitor.validate(); e != nullptr) return std::string("monitor.") + e;
-  if (std::string e = rao.validate(); !e.empty()) return "rao: " + e;
+    return ParamError{"manoeuvring", "linear damping must be > 0 (the ship must come to rest)"};
+  if (!positive(man.rudder_max_deg) || man.rudder_max_deg > 45.0) return ParamError{"rudder.max_deg", "must be in (0, 45]"};
+  if (!positive(man.rudder_rate_degps)) return ParamError{"rudder.rate_degps", "must be > 0"};
+  if (!positive(man.thrust_max_N)) return ParamError{"propulsion.thrust_max_N", "must be > 0"};
+  if (!positive(man.thrust_rate_Nps)) return ParamError{"propulsion.thrust_rate_Nps", "must be > 0"};
+  if (!positive(autopilot.design_speed_mps)) return ParamError{"autopilot.design_speed_kt", "must be > 0"};
+  if (!(deck.x_aft_m < deck.x_fwd_m) || !positive(deck.half_width_m)) return ParamError{"deck", "rectangle is empty"};
+  if (!(waves.update_interval_s >= 1e-3 && waves.update_interval_s <= 1.0)) return ParamError{"waves.update_interval_s", "must be in [0.001, 1]"};
+  if (!(waves.coefficient_refresh_s >= waves.update_interval_s)) return ParamError{"waves.coefficient_refresh_s", "must be >= update_interval_s"};
+  if (auto e = monitor.validate()) return e->within("monitor");
+  if (auto e = rao.validate()) return e->within("rao");
   return {};
 }
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include "common/param_error.hpp"
 
 namespace hsim::heli {
 
@@ -149,10 +150,7 @@ struct Params {
 };
 
 // Why a parameter set is physically inconsistent; key is the dotted TOML key.
-struct ParamError {
-  std::string key;
-  std::string reason;
-};
-std::optional<ParamError> validate(const Params& p);
+using common::ParamError;
+common::Validation validate(const Params& p);
 
 }  // namespace hsim::heli

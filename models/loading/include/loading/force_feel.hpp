@@ -23,6 +23,7 @@
 #include <array>
 #include <cstddef>
 #include <string>
+#include "common/param_error.hpp"
 
 namespace hsim::loading {
 
@@ -50,7 +51,7 @@ struct AxisParams {
   std::size_t detent_count = 0;
 };
 
-std::string validate(const AxisParams& p);
+common::Validation validate(const AxisParams& p);
 
 struct AxisInput {
   double pilot_force_N = 0.0;          // measured grip force (positive pushes +x)

@@ -7,6 +7,7 @@
 
 #include "common/frames.hpp"
 #include "common/units.hpp"
+#include "common/param_error.hpp"
 
 namespace hsim::motion {
 
@@ -109,6 +110,6 @@ StewartGeometry semi_regular_hexagon(const HexagonSpec& spec);
 MotionParams default_motion_params();
 
 // Returns an empty string if valid, else "key: what is wrong".
-std::string validate(const MotionParams& p);
+common::Validation validate(const MotionParams& p);
 
 }  // namespace hsim::motion

@@ -16,6 +16,7 @@
 #include <cstdint>
 
 #include "common/kinematics.hpp"
+#include "common/param_error.hpp"
 
 namespace hsim::ship {
 
@@ -28,7 +29,7 @@ struct MonitorParams {
   double pitch_period_s = 7.0;
   double heave_period_s = 7.0;
   double green_index = 0.5;
-  const char* validate() const noexcept;  // nullptr if valid
+  common::Validation validate() const;
 };
 
 enum class LandingCue : std::uint8_t { kRed = 0, kAmber = 1, kGreen = 2 };

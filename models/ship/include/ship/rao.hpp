@@ -16,6 +16,7 @@
 #include <complex>
 #include <string>
 #include <vector>
+#include "common/param_error.hpp"
 
 namespace hsim::ship {
 
@@ -37,7 +38,7 @@ struct RaoTable {
   // Below the first frequency the first row is used; above the last, zero.
   Complex at(int dof, double omega_radps, double heading_deg_in) const noexcept;
   // Empty if usable, else what is wrong.
-  std::string validate() const;
+  common::Validation validate() const;
   bool half_plane() const noexcept { return !heading_deg.empty() && heading_deg.back() <= 180.0 + 1e-9; }
 };
 

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "common/frames.hpp"
+#include "common/param_error.hpp"
 
 namespace hsim::ship {
 
@@ -72,7 +73,7 @@ struct SeaParams {
   // Returns false if the number is not in the table.
   static bool from_sea_state(int sea_state, SeaParams& out) noexcept;
   // Empty if valid, else a message naming the field.
-  std::string_view validate() const noexcept;
+  common::Validation validate() const;
 };
 
 // The realisation: N = n_frequencies * n_directions regular components, each

@@ -21,6 +21,7 @@
 #include "ship/deck_monitor.hpp"
 #include "ship/rao.hpp"
 #include "ship/sea.hpp"
+#include "common/param_error.hpp"
 
 namespace hsim::ship {
 
@@ -99,7 +100,7 @@ struct Params {
   double izz_kgm2() const noexcept { return hull.displacement_kg * hull.kzz_m * hull.kzz_m; }
   RollOscillator roll_oscillator() const noexcept;
   // Empty if valid, else "key: what is wrong".
-  std::string validate() const;
+  common::Validation validate() const;
 };
 
 // The default FREMM-class frigate (the values of config/ship/frigate.toml),
