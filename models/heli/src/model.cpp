@@ -184,26 +184,24 @@ double Model::lock_number(double rho) const noexcept {
   return rho * a * m.chord_m * std::pow(m.radius_m, 4) / m.blade_flap_inertia_kgm2;
 }
 
-void Model::derivatives(const State& x, const Inputs& in, double rho, double /*speed_of_sound*/, bool captive,
-                        Derivative& d, Outputs* out) const noexcept {
-  const MainRotor& m = p_.main_rotor;
-  const int nb = m.blade_count;
-  const double sgn = m.rotation;
-  const frames::Quat& q = x.body.q_world_body;
-  const Eigen::Matrix3d r_wb = q.toRotationMatrix();
-  const Vec3 omega = x.body.omega_body_radps;
-  const Vec3 gravity_body = r_wb.transpose() * Vec3(0.0, 0.0, kG);
-  const Vec3 wind_body = r_wb.transpose() * (in.env.wind_ned_mps + in.env.gust_ned_mps);
-  const Vec3 v_body = r_wb.transpose() * x.body.velocity_ned_mps;
-  const Vec3 v_air = v_body - wind_body;  // CG velocity relative to the air, body axes
+// ------------------------------------------------------------ derivatives
+// One evaluation of the equations of motion, section by section. Each
+// section reads the evaluation's shared quantities (Eval) and what the
+// sections before it produced, and writes its own derivatives.
 
-  // ---- main rotor (computation frame: counter-clockwise, z down along the shaft)
-  const Eigen::Matrix3d& t_hb = body_to_hub_;
-  const Vec3 r_hub = m.hub_position_body_m;
-  const double big_omega = x.rotor.speed_radps;
-  const double omega_r = std::max(big_omega * m.radius_m, 1.0);
-  const Vec3 up(0.0, 0.0, -1.0);
-  const Vec3 w_h = sgn * (t_hb * omega);
+using Jac = Eigen::Matrix<double, 3, 7>;
+using Row7 = Eigen::Matrix<double, 1, 7>;
+
+// What every section reads: the body's motion relative to the air (body
+// axes) and the main rotor's hub frame (computation frame: counter-clockwise,
+// z down along the shaft), with the inflow state.
+struct Model::Eval {
+  double rho = 0.0;
+  bool captive = false;
+  Eigen::Matrix3d r_wb;
+  Vec3 omega, gravity_body, v_air;
+  double sgn = 1.0, big_omega = 0.0, omega_r = 1.0;
+  Vec3 up, w_h;
   // The accelerations y = [a_cg (body, 3), alpha (body, 3), Omega_dot] are
   // unknown: blade and fuselage accelerations are solved together below.
   // Acceleration-dependent quantities are carried as value + Jacobian (3 x 7)
@@ -213,35 +211,122 @@ void Model::derivatives(const State& x, const Inputs& in, double rho, double /*s
   // the hub acceleration's Jacobian is [I 0 0] and the rotor's angular
   // acceleration's [0 I up], so every blade's Jacobian is a few rank-one
   // terms; T is applied once per evaluation, to the hub loads' Jacobians.
-  using Jac = Eigen::Matrix<double, 3, 7>;
-  using Row7 = Eigen::Matrix<double, 1, 7>;
-  const Vec3 a_hub0 = t_hb * (omega.cross(omega.cross(r_hub)) - gravity_body);  // specific, rotor frame
-  const Vec3 v_hub = t_hb * (v_air + omega.cross(r_hub));
-  const Vec3 w_tot = w_h + big_omega * up;
-  const Vec3 alpha_tot0 = w_h.cross(big_omega * up);
-
+  Vec3 a_hub0, v_hub, w_tot, alpha_tot0;
   // Inflow: wind-axis Pitt-Peters quantities.
-  const double mu_x = -v_hub.x() / omega_r, mu_y = -v_hub.y() / omega_r;  // in-plane air velocity (downstream)
-  const double mu = std::hypot(mu_x, mu_y);
-  const double mu_z = v_hub.z() / omega_r;  // hub moving down = air coming up through the disc (negative inflow)
+  double mu_x = 0.0, mu_y = 0.0, mu = 0.0, mu_z = 0.0;
+  double lam0 = 0.0, lam_s = 0.0, lam_c = 0.0, lam0_eff = 0.0, lam0_blade = 0.0;
+};
+
+// Pass 1 of the main rotor: each blade's frame and the velocity components
+// (u_t, u_p) at each of its elements, with every element's inflow angle.
+struct Model::BladeFrames {
+  struct Frame {
+    double cp, sp, cb, sbt;
+    Vec3 e_r1, e_t1, b, n_b, r_h, w_lag, w_b;
+    double theta_b;
+  };
+  std::array<Frame, kMaxBlades> frame;
+  std::array<double, kMaxBlades * kMaxStations> el_ut{}, el_up{}, el_phi{};
+};
+
+// Pass 2: the blades' equations (affine in z) and their loads on the hub.
+struct Model::RotorLoads {
+  Vec3 f_hub = Vec3::Zero(), m_hub = Vec3::Zero();
+  // Sums over the blades for the hub loads' Jacobians in z.
+  Vec3 sum_h = Vec3::Zero(), sum_rh = Vec3::Zero();
+  Eigen::Matrix3d sum_q = Eigen::Matrix3d::Zero();
+  Jac sum_rf = Jac::Zero(), sum_rm = Jac::Zero();
+  Jac j_fhub, j_mhub;  // in y
+  std::array<double, kMaxBlades> ddbeta0{}, ddzeta0{};
+  std::array<Row7, kMaxBlades> g_beta, g_zeta;
+  double thrust = 0.0, torque_aero = 0.0, mom_s = 0.0, mom_c = 0.0;
+};
+
+struct Model::TailRotorLoads {
+  Vec3 force_body_N;
+  double thrust_N = 0.0, torque_Nm = 0.0, power_W = 0.0;
+};
+
+// Forces of the airframe's own aerodynamics, body axes.
+struct Model::AirframeLoads {
+  Vec3 f_hs = Vec3::Zero(), f_vs = Vec3::Zero(), f_fus = Vec3::Zero();
+};
+
+struct Model::EngineTorques {
+  double q_eng = 0.0, q_cmd = 0.0;
+};
+
+struct Model::Accelerations {
+  Vec3 a_cg, alpha;
+  double rotor_accel = 0.0;
+};
+
+void Model::derivatives(const State& x, const Inputs& in, double rho, double /*speed_of_sound*/, bool captive,
+                        Derivative& d, Outputs* out) const noexcept {
+  const Eval ev = kinematics(x, in, rho, captive);
+  BladeFrames bf;
+  blade_frames(x, in, ev, bf);
+  RotorLoads rl;
+  blade_loads(x, ev, bf, rl, d, out);
+  hub_jacobians(ev, rl);
+  inflow_rates(ev, rl, d, out);
+  const TailRotorLoads tr = tail_rotor(x, in, ev, d);
+  const AirframeLoads af = airframe(ev);
+  const EngineTorques en = engines(x, ev, d);
+  const Accelerations acc = coupled_solve(x, in, ev, rl, tr, af, en, d);
+  if (out != nullptr) fill_outputs(x, ev, rl, tr, en, acc, *out);
+}
+
+Model::Eval Model::kinematics(const State& x, const Inputs& in, double rho, bool captive) const noexcept {
+  const MainRotor& m = p_.main_rotor;
+  Eval ev;
+  ev.rho = rho;
+  ev.captive = captive;
+  ev.sgn = m.rotation;
+  ev.r_wb = x.body.q_world_body.toRotationMatrix();
+  ev.omega = x.body.omega_body_radps;
+  ev.gravity_body = ev.r_wb.transpose() * Vec3(0.0, 0.0, kG);
+  const Vec3 wind_body = ev.r_wb.transpose() * (in.env.wind_ned_mps + in.env.gust_ned_mps);
+  const Vec3 v_body = ev.r_wb.transpose() * x.body.velocity_ned_mps;
+  ev.v_air = v_body - wind_body;  // CG velocity relative to the air, body axes
+
+  const Eigen::Matrix3d& t_hb = body_to_hub_;
+  const Vec3 r_hub = m.hub_position_body_m;
+  const Vec3& omega = ev.omega;
+  ev.big_omega = x.rotor.speed_radps;
+  ev.omega_r = std::max(ev.big_omega * m.radius_m, 1.0);
+  ev.up = Vec3(0.0, 0.0, -1.0);
+  ev.w_h = ev.sgn * (t_hb * omega);
+  ev.a_hub0 = t_hb * (omega.cross(omega.cross(r_hub)) - ev.gravity_body);  // specific, rotor frame
+  ev.v_hub = t_hb * (ev.v_air + omega.cross(r_hub));
+  ev.w_tot = ev.w_h + ev.big_omega * ev.up;
+  ev.alpha_tot0 = ev.w_h.cross(ev.big_omega * ev.up);
+
+  ev.mu_x = -ev.v_hub.x() / ev.omega_r;  // in-plane air velocity (downstream)
+  ev.mu_y = -ev.v_hub.y() / ev.omega_r;
+  ev.mu = std::hypot(ev.mu_x, ev.mu_y);
+  ev.mu_z = ev.v_hub.z() / ev.omega_r;  // hub moving down = air coming up through the disc (negative inflow)
   double k_ge = 1.0;
   if (m.ground_effect) {
     const double z = std::max(in.env.height_above_surface_m, 0.3 * m.radius_m);
     const double ratio = m.radius_m / (4.0 * z);
     k_ge = 1.0 - ratio * ratio;  // Cheeseman & Bennett 1955
   }
-  const double lam0 = x.rotor.inflow[0], lam_s = x.rotor.inflow[1], lam_c = x.rotor.inflow[2];
-  const double lam0_eff = k_ge * lam0;
-  const double lam0_blade = m.induced_power_factor * lam0_eff;
+  ev.lam0 = x.rotor.inflow[0];
+  ev.lam_s = x.rotor.inflow[1];
+  ev.lam_c = x.rotor.inflow[2];
+  ev.lam0_eff = k_ge * ev.lam0;
+  ev.lam0_blade = m.induced_power_factor * ev.lam0_eff;
+  return ev;
+}
 
-  const double s_b = m.blade_first_moment_kgm, i_b = m.blade_flap_inertia_kgm2, e = m.hinge_offset_m;
-  const double tan_d3 = tan_delta3_;
-  const double c_sb = s_b / i_b;
-  const double m_bl = m.blade_mass_kg;
-  const BladeAngles& ctl = in.controls;
-  const double half_rho_c = 0.5 * rho * m.chord_m;
+void Model::blade_frames(const State& x, const Inputs& in, const Eval& ev, BladeFrames& bf) const noexcept {
+  const MainRotor& m = p_.main_rotor;
+  const int nb = m.blade_count;
   const int ns = m.stations;
-
+  const double e = m.hinge_offset_m;
+  const BladeAngles& ctl = in.controls;
+  const Vec3& up = ev.up;
   // The sines and cosines of every blade's flap and lag angle and of the
   // azimuth, in one vector call.
   const auto unb = static_cast<std::size_t>(nb), uns = static_cast<std::size_t>(ns);
@@ -254,18 +339,9 @@ void Model::derivatives(const State& x, const Inputs& in, double rho, double /*s
   vecmath::sincos(ang.data(), ang_s.data(), ang_c.data(), 2 * unb + 1);
   const double c_psi0 = ang_c[2 * unb], s_psi0 = ang_s[2 * unb];
 
-  // Pass 1: each blade's frame and the velocity components (u_t, u_p) at
-  // each of its elements; then every element's inflow angle in one call.
-  struct BladeFrame {
-    double cp, sp, cb, sbt;
-    Vec3 e_r1, e_t1, b, n_b, r_h, w_lag, w_b;
-    double theta_b;
-  };
-  std::array<BladeFrame, kMaxBlades> frame;
-  std::array<double, kMaxBlades * kMaxStations> el_ut{}, el_up{}, el_phi{};
   for (int k = 0; k < nb; ++k) {
     const auto u = static_cast<std::size_t>(k);
-    BladeFrame& f = frame[u];
+    BladeFrames::Frame& f = bf.frame[u];
     // blade azimuth psi0 + 2 pi k / N by the angle-sum identities (one sin/cos per evaluation)
     f.cp = c_psi0 * blade_cos_[u] - s_psi0 * blade_sin_[u];
     f.sp = s_psi0 * blade_cos_[u] + c_psi0 * blade_sin_[u];
@@ -280,82 +356,101 @@ void Model::derivatives(const State& x, const Inputs& in, double rho, double /*s
     f.b = f.cb * f.e_r1 + f.sbt * up;
     f.n_b = f.cb * up - f.sbt * f.e_r1;
     f.r_h = e * e_r;
-    f.w_lag = w_h + (big_omega - dzeta) * up;
+    f.w_lag = ev.w_h + (ev.big_omega - dzeta) * up;
     f.w_b = f.w_lag - dbeta * f.e_t1;
-    f.theta_b = ctl.theta0_rad + ctl.theta1c_rad * f.cp + ctl.theta1s_rad * f.sp - tan_d3 * beta;
-    const Vec3 v_hinge = v_hub + w_tot.cross(f.r_h);
+    f.theta_b = ctl.theta0_rad + ctl.theta1c_rad * f.cp + ctl.theta1s_rad * f.sp - tan_delta3_ * beta;
+    const Vec3 v_hinge = ev.v_hub + ev.w_tot.cross(f.r_h);
     for (int j = 0; j < ns; ++j) {
       const auto uj = static_cast<std::size_t>(j);
       const double rr = st_r_m_[uj];
       const Vec3 v_p = v_hinge + f.w_b.cross((rr - e) * f.b);
-      const double lam_local = lam0_blade + (rr / m.radius_m) * (lam_s * f.sp + lam_c * f.cp);
+      const double lam_local = ev.lam0_blade + (rr / m.radius_m) * (ev.lam_s * f.sp + ev.lam_c * f.cp);
       Vec3 w_rel = -v_p;
-      w_rel.z() += lam_local * omega_r;
-      el_ut[u * uns + uj] = -w_rel.dot(f.e_t1);
-      el_up[u * uns + uj] = -w_rel.dot(f.n_b);
+      w_rel.z() += lam_local * ev.omega_r;
+      bf.el_ut[u * uns + uj] = -w_rel.dot(f.e_t1);
+      bf.el_up[u * uns + uj] = -w_rel.dot(f.n_b);
     }
   }
-  vecmath::atan2(el_up.data(), el_ut.data(), el_phi.data(), unb * uns);
+  vecmath::atan2(bf.el_up.data(), bf.el_ut.data(), bf.el_phi.data(), unb * uns);
+}
 
-  Vec3 f_hub = Vec3::Zero(), m_hub = Vec3::Zero();
-  // Sums over the blades for the hub loads' Jacobians in z (see after the loop).
-  Vec3 sum_h = Vec3::Zero(), sum_rh = Vec3::Zero();
-  Eigen::Matrix3d sum_q = Eigen::Matrix3d::Zero();
-  Jac sum_rf = Jac::Zero(), sum_rm = Jac::Zero();
-  std::array<double, kMaxBlades> ddbeta0{}, ddzeta0{};
-  std::array<Row7, kMaxBlades> g_beta, g_zeta;
-  double thrust = 0.0, torque_aero = 0.0, mom_s = 0.0, mom_c = 0.0;
-  // Pass 2: the elements' loads, then each blade's equations and its loads on the hub.
+// The aerodynamic loads of one blade's elements (NACA 0012 sections in the
+// element's own inflow angle), summed about its hinge, and their share of the
+// rotor's thrust, first harmonic moments and torque.
+void Model::element_loads(const Eval& ev, const BladeFrames& bf, std::size_t u, RotorLoads& rl, Vec3& f_aero,
+                          Vec3& m_aero) const noexcept {
+  const MainRotor& m = p_.main_rotor;
+  const int ns = m.stations;
+  const auto uns = static_cast<std::size_t>(ns);
+  const double e = m.hinge_offset_m;
+  const double half_rho_c = 0.5 * ev.rho * m.chord_m;
+  const Vec3& up = ev.up;
+  const BladeFrames::Frame& f = bf.frame[u];
+  const double cp = f.cp, sp = f.sp;
+  const Vec3 &e_t1 = f.e_t1, &b = f.b, &n_b = f.n_b, &r_h = f.r_h;
+  f_aero = Vec3::Zero();
+  m_aero = Vec3::Zero();
+  for (int j = 0; j < ns; ++j) {
+    const auto uj = static_cast<std::size_t>(j);
+    const double rr = st_r_m_[uj];
+    const double sd = rr - e;
+    const double u_t = bf.el_ut[u * uns + uj];
+    const double u_p = bf.el_up[u * uns + uj];
+    const double u2 = u_t * u_t + u_p * u_p;
+    if (u2 < 1e-6) continue;
+    const double uu = std::sqrt(u2);
+    const double alpha = f.theta_b + st_twist_rad_[uj] - bf.el_phi[u * uns + uj];
+    const SectionCoefficients sc = naca0012(alpha);
+    const double qd = half_rho_c * st_dr_m_[uj] * uu;  // times velocity components below
+    const double cl = sc.lift * st_lift_w_[uj];
+    const double cd = sc.drag + m.drag_increment;
+    // lift along (-u_p e_t + u_t n), drag along (-u_t e_t - u_p n), both / |U|
+    const double ft = qd * (-cl * u_p - cd * u_t);
+    const double fn = qd * (cl * u_t - cd * u_p);
+    const Vec3 df = ft * e_t1 + fn * n_b;
+    f_aero += df;
+    m_aero += (sd * b).cross(df);
+    const double dt_up = df.dot(up);
+    rl.thrust += dt_up;
+    rl.mom_s += dt_up * (rr / m.radius_m) * sp;
+    rl.mom_c += dt_up * (rr / m.radius_m) * cp;
+    rl.torque_aero -= (r_h + sd * b).cross(df).dot(up);
+  }
+}
+
+void Model::blade_loads(const State& x, const Eval& ev, const BladeFrames& bf, RotorLoads& rl, Derivative& d,
+                        Outputs* out) const noexcept {
+  const MainRotor& m = p_.main_rotor;
+  const int nb = m.blade_count;
+  const double s_b = m.blade_first_moment_kgm, i_b = m.blade_flap_inertia_kgm2;
+  const double c_sb = s_b / i_b;
+  const double m_bl = m.blade_mass_kg;
+  const Vec3& up = ev.up;
   for (int k = 0; k < nb; ++k) {
     const auto u = static_cast<std::size_t>(k);
-    const BladeFrame& f = frame[u];
-    const double cp = f.cp, sp = f.sp, cb = f.cb, sbt = f.sbt;
-    const Vec3 &e_r1 = f.e_r1, &e_t1 = f.e_t1, &b = f.b, &n_b = f.n_b, &r_h = f.r_h, &w_lag = f.w_lag, &w_b = f.w_b;
+    const BladeFrames::Frame& f = bf.frame[u];
+    const double cb = f.cb, sbt = f.sbt;
+    const Vec3 &e_r1 = f.e_r1, &e_t1 = f.e_t1, &b = f.b, &r_h = f.r_h, &w_lag = f.w_lag, &w_b = f.w_b;
     const double beta = x.rotor.flap_rad[u], dbeta = x.rotor.flap_rate_radps[u];
     const double zeta = x.rotor.lag_rad[u], dzeta = x.rotor.lag_rate_radps[u];
 
-    Vec3 f_aero = Vec3::Zero(), m_aero = Vec3::Zero();
-    for (int j = 0; j < ns; ++j) {
-      const auto uj = static_cast<std::size_t>(j);
-      const double rr = st_r_m_[uj];
-      const double sd = rr - e;
-      const double u_t = el_ut[u * uns + uj];
-      const double u_p = el_up[u * uns + uj];
-      const double u2 = u_t * u_t + u_p * u_p;
-      if (u2 < 1e-6) continue;
-      const double uu = std::sqrt(u2);
-      const double alpha = f.theta_b + st_twist_rad_[uj] - el_phi[u * uns + uj];
-      const SectionCoefficients sc = naca0012(alpha);
-      const double qd = half_rho_c * st_dr_m_[uj] * uu;  // times velocity components below
-      const double cl = sc.lift * st_lift_w_[uj];
-      const double cd = sc.drag + m.drag_increment;
-      // lift along (-u_p e_t + u_t n), drag along (-u_t e_t - u_p n), both / |U|
-      const double ft = qd * (-cl * u_p - cd * u_t);
-      const double fn = qd * (cl * u_t - cd * u_p);
-      const Vec3 df = ft * e_t1 + fn * n_b;
-      f_aero += df;
-      m_aero += (sd * b).cross(df);
-      const double dt_up = df.dot(up);
-      thrust += dt_up;
-      mom_s += dt_up * (rr / m.radius_m) * sp;
-      mom_c += dt_up * (rr / m.radius_m) * cp;
-      torque_aero -= (r_h + sd * b).cross(df).dot(up);
-    }
+    Vec3 f_aero, m_aero;
+    element_loads(ev, bf, u, rl, f_aero, m_aero);
 
     // Blade equations (rigid slender blade on a spherical hinge, pitch
     // bearing outboard), affine in the unknown accelerations z. The hinge
     // acceleration's Jacobian is j_ah = [I, -skew(r_h), -(r_h x up)], the
     // rotor's angular acceleration's [0, I, up].
-    const Vec3 alpha0 = alpha_tot0 - dzeta * w_h.cross(up) - dbeta * w_lag.cross(e_t1);  // + [0 I up] z
-    const Vec3 a_h0 = a_hub0 + alpha_tot0.cross(r_h) + w_tot.cross(w_tot.cross(r_h));   // specific (gravity removed)
+    const Vec3 alpha0 = ev.alpha_tot0 - dzeta * ev.w_h.cross(up) - dbeta * w_lag.cross(e_t1);  // + [0 I up] z
+    const Vec3 a_h0 = ev.a_hub0 + ev.alpha_tot0.cross(r_h) + ev.w_tot.cross(ev.w_tot.cross(r_h));  // specific (gravity removed)
     const Vec3 rh_x_up = r_h.cross(up);
     const Vec3 inertial0 = -s_b * b.cross(a_h0) - i_b * b.cross(w_b) * w_b.dot(b);
     const double q_beta = -m.flap_spring_Nmprad * beta;
     const double q_zeta = -m.lag_spring_Nmprad * zeta - m.lag_damper_Nmsprad * dzeta;
     const Vec3 total0 = m_aero + inertial0;
     const double inv_c2 = 1.0 / std::max(cb * cb, 0.25);
-    ddbeta0[u] = e_t1.dot(alpha0) + (q_beta - e_t1.dot(total0)) / i_b;
-    ddzeta0[u] = (up.dot(alpha0) - sbt * alpha0.dot(b) + (q_zeta - up.dot(total0)) / i_b) * inv_c2;
+    rl.ddbeta0[u] = e_t1.dot(alpha0) + (q_beta - e_t1.dot(total0)) / i_b;
+    rl.ddzeta0[u] = (up.dot(alpha0) - sbt * alpha0.dot(b) + (q_zeta - up.dot(total0)) / i_b) * inv_c2;
     const Vec3 etxb = e_t1.cross(b), upxb = up.cross(b);
     // g = a^T [0 I up] + c v^T j_ah, with v^T skew(r_h) = (v x r_h)^T.
     const auto blade_row = [&](const Vec3& a, const Vec3& v, double scale, Row7& g) {
@@ -363,8 +458,8 @@ void Model::derivatives(const State& x, const Inputs& in, double rho, double /*s
       g.segment<3>(3) = scale * (a - c_sb * v.cross(r_h)).transpose();
       g(6) = scale * (a.dot(up) - c_sb * v.dot(rh_x_up));
     };
-    blade_row(e_t1, etxb, 1.0, g_beta[u]);
-    blade_row(up - sbt * b, upxb, inv_c2, g_zeta[u]);
+    blade_row(e_t1, etxb, 1.0, rl.g_beta[u]);
+    blade_row(up - sbt * b, upxb, inv_c2, rl.g_zeta[u]);
 
     // Loads on the hub: hinge force (affine in y) and the moment through the
     // hinge springs, damper and pitch link.
@@ -373,21 +468,21 @@ void Model::derivatives(const State& x, const Inputs& in, double rho, double /*s
     // is [-m_b I, skew(h), h x up] - s_b ((b x e_t1) g_beta + (b x up) g_zeta)
     // with h = m_b r_h + s_b b; its moment about the hub is skew(r_h) j_f.
     // Only the sums over the blades are kept.
-    const Vec3 alpha_b0 = alpha0 - ddbeta0[u] * e_t1 - ddzeta0[u] * up;
+    const Vec3 alpha_b0 = alpha0 - rl.ddbeta0[u] * e_t1 - rl.ddzeta0[u] * up;
     const Vec3 f_on_hub0 = f_aero - m_bl * a_h0 - s_b * alpha_b0.cross(b) - s_b * w_b.cross(w_b.cross(b));
     const Vec3 m_on_blade = q_beta * (-e_t1) + q_zeta * (-up) + (q_zeta * sbt / std::max(cb, 0.5)) * e_r1;
-    f_hub += f_on_hub0;
-    m_hub += r_h.cross(f_on_hub0) - m_on_blade;
+    rl.f_hub += f_on_hub0;
+    rl.m_hub += r_h.cross(f_on_hub0) - m_on_blade;
     const Vec3 h = m_bl * r_h + s_b * b;
     const Vec3 bxet = -etxb, bxup = -upxb;
-    sum_h += h;
-    sum_rh += r_h;
-    sum_q.noalias() += h * r_h.transpose();  // skew(r_h) skew(h) = h r_h^T - (r_h . h) I
-    sum_q.diagonal().array() -= r_h.dot(h);
-    sum_rf.noalias() += bxet * g_beta[u];
-    sum_rf.noalias() += bxup * g_zeta[u];
-    sum_rm.noalias() += r_h.cross(bxet) * g_beta[u];
-    sum_rm.noalias() += r_h.cross(bxup) * g_zeta[u];
+    rl.sum_h += h;
+    rl.sum_rh += r_h;
+    rl.sum_q.noalias() += h * r_h.transpose();  // skew(r_h) skew(h) = h r_h^T - (r_h . h) I
+    rl.sum_q.diagonal().array() -= r_h.dot(h);
+    rl.sum_rf.noalias() += bxet * rl.g_beta[u];
+    rl.sum_rf.noalias() += bxup * rl.g_zeta[u];
+    rl.sum_rm.noalias() += r_h.cross(bxet) * rl.g_beta[u];
+    rl.sum_rm.noalias() += r_h.cross(bxup) * rl.g_zeta[u];
     d.v(kFlap + k) = dbeta;
     d.v(kLag + k) = dzeta;
     if (out != nullptr) {
@@ -398,79 +493,86 @@ void Model::derivatives(const State& x, const Inputs& in, double rho, double /*s
   for (int k = nb; k < kMaxBlades; ++k) {
     d.v(kFlap + k) = d.v(kFlapRate + k) = d.v(kLag + k) = d.v(kLagRate + k) = 0.0;
   }
+}
+
+void Model::hub_jacobians(const Eval& ev, RotorLoads& rl) const noexcept {
+  const MainRotor& m = p_.main_rotor;
+  const Eigen::Matrix3d& t_hb = body_to_hub_;
+  const Vec3 r_hub = m.hub_position_body_m;
+  const double s_b = m.blade_first_moment_kgm, m_bl = m.blade_mass_kg;
+  const int nb = m.blade_count;
   // The hub loads' Jacobians in z, then in y: J_y = J_z T with
   // T = [[t_hb, -t_hb skew(r_hub), 0], [0, sgn t_hb, 0], [0, 0, 1]].
   const auto to_y = [&](const Jac& jz, Jac& jy) {
     jy.leftCols<3>().noalias() = jz.leftCols<3>() * t_hb;
     jy.middleCols<3>(3).noalias() = -jy.leftCols<3>() * skew3(r_hub);
-    jy.middleCols<3>(3).noalias() += sgn * jz.middleCols<3>(3) * t_hb;
+    jy.middleCols<3>(3).noalias() += ev.sgn * jz.middleCols<3>(3) * t_hb;
     jy.col(6) = jz.col(6);
   };
-  Jac j_fhub, j_mhub;
-  {
-    Jac jz;
-    jz.leftCols<3>() = (-nb * m_bl) * Eigen::Matrix3d::Identity();
-    jz.middleCols<3>(3) = skew3(sum_h);
-    jz.col(6) = sum_h.cross(up);
-    jz.noalias() -= s_b * sum_rf;
-    to_y(jz, j_fhub);
-    jz.leftCols<3>() = -m_bl * skew3(sum_rh);
-    jz.middleCols<3>(3) = sum_q;
-    jz.col(6) = sum_q * up;
-    jz.noalias() -= s_b * sum_rm;
-    to_y(jz, j_mhub);
-  }
+  Jac jz;
+  jz.leftCols<3>() = (-nb * m_bl) * Eigen::Matrix3d::Identity();
+  jz.middleCols<3>(3) = skew3(rl.sum_h);
+  jz.col(6) = rl.sum_h.cross(ev.up);
+  jz.noalias() -= s_b * rl.sum_rf;
+  to_y(jz, rl.j_fhub);
+  jz.leftCols<3>() = -m_bl * skew3(rl.sum_rh);
+  jz.middleCols<3>(3) = rl.sum_q;
+  jz.col(6) = rl.sum_q * ev.up;
+  jz.noalias() -= s_b * rl.sum_rm;
+  to_y(jz, rl.j_mhub);
+}
 
-  // Pitt-Peters (Peters & HaQuang 1988), wind axes: psi_w is the azimuth of
-  // the downstream in-plane direction.
-  {
-    const double norm = rho * kPi * m.radius_m * m.radius_m * omega_r * omega_r;
-    const double c_t = thrust / norm;
-    const double c_s = mom_s / norm, c_c = mom_c / norm;
-    const double lam_tot = lam0 + mu_z;
-    const double r_ml = std::sqrt(mu * mu + lam_tot * lam_tot);
-    const double v_t = std::max(r_ml, 1e-3);
-    const double v_m = std::max((mu * mu + lam_tot * (lam_tot + lam0)) / v_t, 1e-3);
-    // X = tan(chi / 2) of the wake skew angle chi = atan2(mu, |lambda|), by
-    // tan(chi / 2) = sin chi / (1 + cos chi) = mu / (|lambda| + |(mu, lambda)|);
-    // chi is held below 90 deg by 1 mrad.
-    const double xx = r_ml > 0.0 ? std::min(mu / (std::fabs(lam_tot) + r_ml), kWakeSkewXMax) : 0.0;
-    // downstream direction: air moves (mu_x, mu_y) in hub x, y; azimuth psi
-    // with e_r = (-cos psi, sin psi): cos psi_w = -mu_x / mu, sin psi_w = mu_y / mu.
-    double cw = 1.0, sw = 0.0;
-    if (mu > 1e-6) {
-      cw = -mu_x / mu;
-      sw = mu_y / mu;
-    }
-    const double ls_w = lam_s * cw - lam_c * sw, lc_w = lam_c * cw + lam_s * sw;
-    const double cs_w = c_s * cw - c_c * sw, cc_w = c_c * cw + c_s * sw;
-    // L matrix (wind axes) and its inverse in closed form. Peters & HaQuang
-    // write it for the aerodynamic pitch moment C_M (nose up); here the
-    // forcing is the first cosine moment of thrust (positive with more lift
-    // aft, = -C_M), which flips the sign of the lambda0 <- moment coupling:
-    // L = [[1/2, -k], [k, 2(1 - X^2)]] on (lambda0, lambda_c), k = 15 pi X / 64.
-    const double k15 = 15.0 * kPi / 64.0 * xx;
-    const double l00 = 0.5, l11 = 2.0 * (1.0 + xx * xx), l22 = 2.0 * (1.0 - xx * xx);
-    const double det = l00 * l22 + k15 * k15;
-    const double li00 = l22 / det, li0c = k15 / det, lic0 = -k15 / det, li22 = l00 / det, li11 = 1.0 / l11;
-    const double r0 = c_t - v_t * (li00 * lam0 + li0c * lc_w);
-    const double rs = cs_w - v_m * (li11 * ls_w);
-    const double rc = cc_w - v_m * (lic0 * lam0 + li22 * lc_w);
-    const double m0 = 128.0 / (75.0 * kPi), m1 = 16.0 / (45.0 * kPi);
-    const double d0 = big_omega * r0 / m0, ds_w = big_omega * rs / m1, dc_w = big_omega * rc / m1;
-    d.v(kInflow) = d0;
-    d.v(kInflow + 1) = ds_w * cw + dc_w * sw;
-    d.v(kInflow + 2) = dc_w * cw - ds_w * sw;
-    if (out != nullptr) {
-      out->inflow_ratio = lam0_eff;
-    }
+// Pitt-Peters (Peters & HaQuang 1988), wind axes: psi_w is the azimuth of
+// the downstream in-plane direction.
+void Model::inflow_rates(const Eval& ev, const RotorLoads& rl, Derivative& d, Outputs* out) const noexcept {
+  const MainRotor& m = p_.main_rotor;
+  const double mu = ev.mu, lam0 = ev.lam0, lam_s = ev.lam_s, lam_c = ev.lam_c, big_omega = ev.big_omega;
+  const double norm = ev.rho * kPi * m.radius_m * m.radius_m * ev.omega_r * ev.omega_r;
+  const double c_t = rl.thrust / norm;
+  const double c_s = rl.mom_s / norm, c_c = rl.mom_c / norm;
+  const double lam_tot = lam0 + ev.mu_z;
+  const double r_ml = std::sqrt(mu * mu + lam_tot * lam_tot);
+  const double v_t = std::max(r_ml, 1e-3);
+  const double v_m = std::max((mu * mu + lam_tot * (lam_tot + lam0)) / v_t, 1e-3);
+  // X = tan(chi / 2) of the wake skew angle chi = atan2(mu, |lambda|), by
+  // tan(chi / 2) = sin chi / (1 + cos chi) = mu / (|lambda| + |(mu, lambda)|);
+  // chi is held below 90 deg by 1 mrad.
+  const double xx = r_ml > 0.0 ? std::min(mu / (std::fabs(lam_tot) + r_ml), kWakeSkewXMax) : 0.0;
+  // downstream direction: air moves (mu_x, mu_y) in hub x, y; azimuth psi
+  // with e_r = (-cos psi, sin psi): cos psi_w = -mu_x / mu, sin psi_w = mu_y / mu.
+  double cw = 1.0, sw = 0.0;
+  if (mu > 1e-6) {
+    cw = -ev.mu_x / mu;
+    sw = ev.mu_y / mu;
   }
+  const double ls_w = lam_s * cw - lam_c * sw, lc_w = lam_c * cw + lam_s * sw;
+  const double cs_w = c_s * cw - c_c * sw, cc_w = c_c * cw + c_s * sw;
+  // L matrix (wind axes) and its inverse in closed form. Peters & HaQuang
+  // write it for the aerodynamic pitch moment C_M (nose up); here the
+  // forcing is the first cosine moment of thrust (positive with more lift
+  // aft, = -C_M), which flips the sign of the lambda0 <- moment coupling:
+  // L = [[1/2, -k], [k, 2(1 - X^2)]] on (lambda0, lambda_c), k = 15 pi X / 64.
+  const double k15 = 15.0 * kPi / 64.0 * xx;
+  const double l00 = 0.5, l11 = 2.0 * (1.0 + xx * xx), l22 = 2.0 * (1.0 - xx * xx);
+  const double det = l00 * l22 + k15 * k15;
+  const double li00 = l22 / det, li0c = k15 / det, lic0 = -k15 / det, li22 = l00 / det, li11 = 1.0 / l11;
+  const double r0 = c_t - v_t * (li00 * lam0 + li0c * lc_w);
+  const double rs = cs_w - v_m * (li11 * ls_w);
+  const double rc = cc_w - v_m * (lic0 * lam0 + li22 * lc_w);
+  const double m0 = 128.0 / (75.0 * kPi), m1 = 16.0 / (45.0 * kPi);
+  const double d0 = big_omega * r0 / m0, ds_w = big_omega * rs / m1, dc_w = big_omega * rc / m1;
+  d.v(kInflow) = d0;
+  d.v(kInflow + 1) = ds_w * cw + dc_w * sw;
+  d.v(kInflow + 2) = dc_w * cw - ds_w * sw;
+  if (out != nullptr) out->inflow_ratio = ev.lam0_eff;
+}
 
-  // ---- tail rotor (Bailey 1941, NACA Report 716), anti-torque direction n.
+// Tail rotor (Bailey 1941, NACA Report 716), anti-torque direction n.
+Model::TailRotorLoads Model::tail_rotor(const State& x, const Inputs& in, const Eval& ev, Derivative& d) const noexcept {
   const TailRotor& tr = p_.tail_rotor;
-  const double omega_tr = tr.speed_ratio * big_omega;
+  const double omega_tr = tr.speed_ratio * ev.big_omega;
   const double omega_r_tr = std::max(omega_tr * tr.radius_m, 1.0);
-  const Vec3 v_tr = v_air + omega.cross(tr.position_body_m);
+  const Vec3 v_tr = ev.v_air + ev.omega.cross(tr.position_body_m);
   const Vec3& n_tr = tail_thrust_dir_body_;
   const double w_n = v_tr.dot(n_tr);
   const double mu_tr = (v_tr - w_n * n_tr).norm() / omega_r_tr;
@@ -478,7 +580,7 @@ void Model::derivatives(const State& x, const Inputs& in, double rho, double /*s
   const double nu = x.rotor.tail_inflow;
   const double lam_tr = lam_c_tr - nu;
   const double bb = tr.tip_loss_factor;
-  const double th0 = ctl.tail_collective_rad - 0.75 * tr.twist_rad;
+  const double th0 = in.controls.tail_collective_rad - 0.75 * tr.twist_rad;
   const double ct_tr = tr.solidity * 0.5 * tr.lift_slope_prad *
                        ((bb * bb / 2 + mu_tr * mu_tr / 4) * lam_tr +
                         (bb * bb * bb / 3 + bb * mu_tr * mu_tr / 2 - 4 * mu_tr * mu_tr * mu_tr / (9 * kPi)) * th0 +
@@ -486,85 +588,112 @@ void Model::derivatives(const State& x, const Inputs& in, double rho, double /*s
   const double nu_ss = ct_tr / (2.0 * std::max(std::sqrt(mu_tr * mu_tr + lam_tr * lam_tr), 0.01));
   d.v(kTail) = (nu_ss - nu) / tr.inflow_time_constant_s;
   const double area_tr = kPi * tr.radius_m * tr.radius_m;
-  const double norm_tr = rho * area_tr * omega_r_tr * omega_r_tr;
-  const double thrust_tr = ct_tr * norm_tr;
+  const double norm_tr = ev.rho * area_tr * omega_r_tr * omega_r_tr;
+  TailRotorLoads l;
+  l.thrust_N = ct_tr * norm_tr;
   const double cp_tr = -lam_tr * ct_tr + tr.solidity * tr.profile_drag_coefficient / 8.0 * (1.0 + 4.65 * mu_tr * mu_tr);
-  const double power_tr = cp_tr * norm_tr * omega_r_tr;
-  const double torque_tr = power_tr / std::max(omega_tr, 1.0);
-  const Vec3 f_tr = thrust_tr * n_tr;
+  l.power_W = cp_tr * norm_tr * omega_r_tr;
+  l.torque_Nm = l.power_W / std::max(omega_tr, 1.0);
+  l.force_body_N = l.thrust_N * n_tr;
+  return l;
+}
 
-  // ---- stabilizers (one NACA 0012 point each)
-  Vec3 f_hs = Vec3::Zero(), f_vs = Vec3::Zero();
-  {
-    const Surface& hs = p_.horizontal_stabilizer;
-    const Vec3 v = v_air + omega.cross(hs.position_body_m);
-    const double uu = std::hypot(v.x(), v.z());
-    if (hs.area_m2 > 0 && uu > 0.1) {
-      const SectionCoefficients c = naca0012(std::atan2(v.z(), v.x()) + hs.incidence_rad);
-      const double k3d = hs.aspect_ratio / (hs.aspect_ratio + 2.0);
-      const double qs = 0.5 * rho * uu * hs.area_m2;  // times velocity components
-      f_hs = qs * (k3d * c.lift * Vec3(v.z(), 0.0, -v.x()) - c.drag * Vec3(v.x(), 0.0, v.z()));
-    }
-    const Surface& vs = p_.vertical_stabilizer;
-    const Vec3 w = v_air + omega.cross(vs.position_body_m);
-    const double uv = std::hypot(w.x(), w.y());
-    if (vs.area_m2 > 0 && uv > 0.1) {
-      const SectionCoefficients c = naca0012(std::atan2(w.y(), w.x()) + vs.incidence_rad);
-      const double k3d = vs.aspect_ratio / (vs.aspect_ratio + 2.0);
-      const double qs = 0.5 * rho * uv * vs.area_m2;
-      f_vs = qs * (k3d * c.lift * Vec3(w.y(), -w.x(), 0.0) - c.drag * Vec3(w.x(), w.y(), 0.0));
-    }
+// The stabilizers (one NACA 0012 point each), and the fuselage's drag areas
+// with the rotor wake washing the fuselage in hover.
+Model::AirframeLoads Model::airframe(const Eval& ev) const noexcept {
+  AirframeLoads a;
+  const Vec3& v_air = ev.v_air;
+  const Vec3& omega = ev.omega;
+  const double rho = ev.rho;
+  const Surface& hs = p_.horizontal_stabilizer;
+  const Vec3 v = v_air + omega.cross(hs.position_body_m);
+  const double uu = std::hypot(v.x(), v.z());
+  if (hs.area_m2 > 0 && uu > 0.1) {
+    const SectionCoefficients c = naca0012(std::atan2(v.z(), v.x()) + hs.incidence_rad);
+    const double k3d = hs.aspect_ratio / (hs.aspect_ratio + 2.0);
+    const double qs = 0.5 * rho * uu * hs.area_m2;  // times velocity components
+    a.f_hs = qs * (k3d * c.lift * Vec3(v.z(), 0.0, -v.x()) - c.drag * Vec3(v.x(), 0.0, v.z()));
   }
-
-  // ---- fuselage drag areas, with the rotor wake washing the fuselage in hover
-  Vec3 f_fus;
-  {
-    const Fuselage& fu = p_.fuselage;
-    Vec3 wv = -(v_air + omega.cross(fu.aero_reference_body_m));
-    if (fu.wake_download_factor > 0) {
-      const double lam_tot = lam0 + mu_z;
-      const double skew = lam_tot * lam_tot / std::max(mu * mu + lam_tot * lam_tot, 1e-9);
-      const Vec3 wake_hub(0.0, 0.0, fu.wake_download_factor * 2.0 * std::max(lam0_eff, 0.0) * omega_r * skew);
-      wv += t_hb.transpose() * wake_hub;
-    }
-    const double wn = wv.norm();
-    f_fus = 0.5 * rho * wn * Vec3(fu.drag_area_x_m2 * wv.x(), fu.drag_area_y_m2 * wv.y(), fu.drag_area_z_m2 * wv.z());
+  const Surface& vs = p_.vertical_stabilizer;
+  const Vec3 w = v_air + omega.cross(vs.position_body_m);
+  const double uv = std::hypot(w.x(), w.y());
+  if (vs.area_m2 > 0 && uv > 0.1) {
+    const SectionCoefficients c = naca0012(std::atan2(w.y(), w.x()) + vs.incidence_rad);
+    const double k3d = vs.aspect_ratio / (vs.aspect_ratio + 2.0);
+    const double qs = 0.5 * rho * uv * vs.area_m2;
+    a.f_vs = qs * (k3d * c.lift * Vec3(w.y(), -w.x(), 0.0) - c.drag * Vec3(w.x(), w.y(), 0.0));
   }
+  const Fuselage& fu = p_.fuselage;
+  Vec3 wv = -(v_air + omega.cross(fu.aero_reference_body_m));
+  if (fu.wake_download_factor > 0) {
+    const double lam_tot = ev.lam0 + ev.mu_z;
+    const double skew = lam_tot * lam_tot / std::max(ev.mu * ev.mu + lam_tot * lam_tot, 1e-9);
+    const Vec3 wake_hub(0.0, 0.0, fu.wake_download_factor * 2.0 * std::max(ev.lam0_eff, 0.0) * ev.omega_r * skew);
+    wv += body_to_hub_.transpose() * wake_hub;
+  }
+  const double wn = wv.norm();
+  a.f_fus = 0.5 * rho * wn * Vec3(fu.drag_area_x_m2 * wv.x(), fu.drag_area_y_m2 * wv.y(), fu.drag_area_z_m2 * wv.z());
+  return a;
+}
 
-  // ---- engines, governor, rotor speed
+// Engines and governor: the torque the engines deliver, their lags, and the
+// governor's integrator.
+Model::EngineTorques Model::engines(const State& x, const Eval& ev, Derivative& d) const noexcept {
+  const MainRotor& m = p_.main_rotor;
   const Engines& en = p_.engines;
+  const double big_omega = ev.big_omega;
+  EngineTorques t;
   const double omega_err = m.omega_nominal_radps - big_omega;
-  const double q_cmd = en.governor_kp_Nmsprad * omega_err + en.governor_ki_Nmprad * x.rotor.governor_integral_rad;
+  t.q_cmd = en.governor_kp_Nmsprad * omega_err + en.governor_ki_Nmprad * x.rotor.governor_integral_rad;
   const double q_max_each = en.max_power_W / std::max(big_omega, 0.1 * m.omega_nominal_radps);
-  const double q_cmd_each = std::clamp(q_cmd / en.count, 0.0, q_max_each);
-  double q_eng = 0.0;
+  const double q_cmd_each = std::clamp(t.q_cmd / en.count, 0.0, q_max_each);
   for (int k = 0; k < kMaxEngines; ++k) {
     const auto u = static_cast<std::size_t>(k);
     if (k < en.count) {
       d.v(kEngine + k) = (q_cmd_each - x.rotor.engine_torque_Nm[u]) / en.time_constant_s;
-      q_eng += x.rotor.engine_torque_Nm[u];
+      t.q_eng += x.rotor.engine_torque_Nm[u];
     } else {
       d.v(kEngine + k) = 0.0;
     }
   }
   // Integrator anti-windup: hold while the command is saturated the same way.
-  const bool sat_hi = q_cmd / en.count >= q_max_each && omega_err > 0;
-  const bool sat_lo = q_cmd <= 0.0 && omega_err < 0;
+  const bool sat_hi = t.q_cmd / en.count >= q_max_each && omega_err > 0;
+  const bool sat_lo = t.q_cmd <= 0.0 && omega_err < 0;
   d.v(kGov) = (sat_hi || sat_lo) ? 0.0 : omega_err;
-  // ---- coupled accelerations: fuselage 6-DOF (about the CG, with the
-  // fuselage CG offset), drivetrain, and the blades' inertial reactions.
+  return t;
+}
+
+// The coupled accelerations: fuselage 6-DOF (about the CG, with the fuselage
+// CG offset), drivetrain, and the blades' inertial reactions, solved
+// together; then the blades' accelerations and the body's derivatives.
+Model::Accelerations Model::coupled_solve(const State& x, const Inputs& in, const Eval& ev, const RotorLoads& rl,
+                                          const TailRotorLoads& trl, const AirframeLoads& af, const EngineTorques& en,
+                                          Derivative& d) const noexcept {
+  const MainRotor& m = p_.main_rotor;
+  const TailRotor& tr = p_.tail_rotor;
+  const int nb = m.blade_count;
+  const double sgn = ev.sgn;
+  const bool captive = ev.captive;
+  const Vec3& up = ev.up;
+  const Vec3& omega = ev.omega;
+  const Vec3& gravity_body = ev.gravity_body;
+  const Eigen::Matrix3d& t_hb = body_to_hub_;
+  const Vec3 r_hub = m.hub_position_body_m;
   const Eigen::Matrix3d t_bh = t_hb.transpose();
-  const double q_tr_ref = tr.speed_ratio * torque_tr;
+  const double q_tr_ref = tr.speed_ratio * trl.torque_Nm;
   // In captive mode the engines deliver exactly what holds the rotor speed.
-  const double q_eng_used = captive ? q_tr_ref - m_hub.dot(up) : q_eng;
-  const Vec3 m_hub_perp = m_hub - m_hub.dot(up) * up;
-  const Vec3 m_rotor_rc = m_hub_perp - q_eng_used * up - w_h.cross(m.drivetrain_inertia_kgm2 * big_omega * up);
-  const Vec3 f_rotor = t_bh * f_hub;
+  const double q_eng_used = captive ? q_tr_ref - rl.m_hub.dot(up) : en.q_eng;
+  const Vec3 m_hub_perp = rl.m_hub - rl.m_hub.dot(up) * up;
+  const Vec3 m_rotor_rc = m_hub_perp - q_eng_used * up - ev.w_h.cross(m.drivetrain_inertia_kgm2 * ev.big_omega * up);
+  const Vec3 f_rotor = t_bh * rl.f_hub;
   const Vec3 m_rotor = sgn * (t_bh * m_rotor_rc);
-  const Vec3 f_total = f_rotor + f_tr + f_hs + f_vs + f_fus + in.external_force_body_N + fus_mass_kg_ * gravity_body;
+  const Vec3& f_tr = trl.force_body_N;
+  const Vec3 f_total =
+      f_rotor + f_tr + af.f_hs + af.f_vs + af.f_fus + in.external_force_body_N + fus_mass_kg_ * gravity_body;
   const Vec3 m_total = r_hub.cross(f_rotor) + m_rotor + tr.position_body_m.cross(f_tr) +
-                       p_.horizontal_stabilizer.position_body_m.cross(f_hs) + p_.vertical_stabilizer.position_body_m.cross(f_vs) +
-                       p_.fuselage.aero_reference_body_m.cross(f_fus) + in.external_moment_body_Nm +
+                       p_.horizontal_stabilizer.position_body_m.cross(af.f_hs) +
+                       p_.vertical_stabilizer.position_body_m.cross(af.f_vs) +
+                       p_.fuselage.aero_reference_body_m.cross(af.f_fus) + in.external_moment_body_Nm +
                        fus_cg_body_m_.cross(fus_mass_kg_ * gravity_body);
   using Mat7 = Eigen::Matrix<double, 7, 7>;
   using Vec7 = Eigen::Matrix<double, 7, 1>;
@@ -574,17 +703,17 @@ void Model::derivatives(const State& x, const Inputs& in, double rho, double /*s
   a7(6, 6) = m.drivetrain_inertia_kgm2;
   // Blade reactions, moved to the left-hand side.
   Jac j_fb;
-  j_fb.noalias() = t_bh * j_fhub;
+  j_fb.noalias() = t_bh * rl.j_fhub;
   Eigen::Matrix3d perp = Eigen::Matrix3d::Identity() - up * up.transpose();
   Jac j_mperp;
-  j_mperp.noalias() = perp * j_mhub;
+  j_mperp.noalias() = perp * rl.j_mhub;
   a7.topRows<3>() -= j_fb;
   a7.middleRows<3>(3).noalias() -= skew3(r_hub) * j_fb;
   a7.middleRows<3>(3).noalias() -= (sgn * t_bh) * j_mperp;
-  a7.row(6).noalias() -= up.transpose() * j_mhub;
+  a7.row(6).noalias() -= up.transpose() * rl.j_mhub;
   b7.head<3>() = f_total - fus_mass_kg_ * omega.cross(omega.cross(fus_cg_body_m_));
   b7.segment<3>(3) = m_total - omega.cross(fus_inertia_kgm2_ * omega);
-  b7(6) = q_eng_used + m_hub.dot(up) - q_tr_ref;
+  b7(6) = q_eng_used + rl.m_hub.dot(up) - q_tr_ref;
   Vec7 y;
   if (captive) {
     // Fuselage and rotor speed held: blades see no hub acceleration; the
@@ -599,76 +728,85 @@ void Model::derivatives(const State& x, const Inputs& in, double rho, double /*s
   z(6) = y(6);
   for (int k = 0; k < nb; ++k) {
     const auto u = static_cast<std::size_t>(k);
-    d.v(kFlapRate + k) = ddbeta0[u] + g_beta[u].dot(z);
-    d.v(kLagRate + k) = ddzeta0[u] + g_zeta[u].dot(z);
+    d.v(kFlapRate + k) = rl.ddbeta0[u] + rl.g_beta[u].dot(z);
+    d.v(kLagRate + k) = rl.ddzeta0[u] + rl.g_zeta[u].dot(z);
   }
-  Vec3 a_cg, alpha;
-  double rotor_accel;
+  Accelerations acc;
   if (captive) {
     const Vec7 y_free = a7.partialPivLu().solve(b7);
-    a_cg = y_free.head<3>();
-    alpha = y_free.segment<3>(3);
-    rotor_accel = 0.0;
+    acc.a_cg = y_free.head<3>();
+    acc.alpha = y_free.segment<3>(3);
+    acc.rotor_accel = 0.0;
   } else {
-    a_cg = y.head<3>();
-    alpha = y.segment<3>(3);
-    rotor_accel = y(6);
+    acc.a_cg = y.head<3>();
+    acc.alpha = y.segment<3>(3);
+    acc.rotor_accel = y(6);
   }
-  d.v(kPsi) = big_omega;
-  d.v(kOmegaR) = rotor_accel;
+  body_derivatives(x, ev, acc, d);
+  return acc;
+}
 
-  if (captive) {
+// The rigid body's and the rotor azimuth's derivatives from the solved
+// accelerations (held in captive mode, with the engines and governor).
+void Model::body_derivatives(const State& x, const Eval& ev, const Accelerations& acc, Derivative& d) const noexcept {
+  d.v(kPsi) = ev.big_omega;
+  d.v(kOmegaR) = acc.rotor_accel;
+  if (ev.captive) {
     d.v.head<13>().setZero();
-  } else {
+    // engines and governor held at what the rotor takes
+    for (int k = 0; k < kMaxEngines; ++k) d.v(kEngine + k) = 0.0;
+    d.v(kGov) = 0.0;
+    return;
+  }
+  const frames::Quat& q = x.body.q_world_body;
+  const Vec3& omega = ev.omega;
   d.v.segment<3>(kPos) = x.body.velocity_ned_mps;
-  d.v.segment<3>(kVel) = r_wb * a_cg;
+  d.v.segment<3>(kVel) = ev.r_wb * acc.a_cg;
   const double qw = q.w(), qx = q.x(), qy = q.y(), qz = q.z();
   const double p = omega.x(), qq = omega.y(), rr = omega.z();
   d.v(kQuat) = -0.5 * (qx * p + qy * qq + qz * rr);
   d.v(kQuat + 1) = 0.5 * (qw * p + qy * rr - qz * qq);
   d.v(kQuat + 2) = 0.5 * (qw * qq + qz * p - qx * rr);
   d.v(kQuat + 3) = 0.5 * (qw * rr + qx * qq - qy * p);
-  d.v.segment<3>(kOmega) = alpha;
-  }
-  if (captive) {
-    // engines and governor held at what the rotor takes
-    for (int k = 0; k < kMaxEngines; ++k) d.v(kEngine + k) = 0.0;
-    d.v(kGov) = 0.0;
-  }
+  d.v.segment<3>(kOmega) = acc.alpha;
+}
 
-  if (out != nullptr) {
-    out->thrust_N = thrust;
-    out->main_rotor_torque_Nm = torque_aero;
-    out->main_rotor_power_W = torque_aero * big_omega;
-    out->tail_rotor_thrust_N = thrust_tr;
-    out->tail_rotor_torque_Nm = torque_tr;
-    out->tail_rotor_power_W = power_tr;
-    out->total_shaft_power_W = out->main_rotor_power_W + power_tr;
-    out->engine_power_W = q_eng * big_omega;
-    out->governor_torque_command_Nm = q_cmd;
-    double cone = 0.0, b1c = 0.0, b1s = 0.0;
-    for (int k = 0; k < nb; ++k) {
-      const double psi = x.rotor.azimuth_rad + 2.0 * kPi * k / nb;
-      const double bk = x.rotor.flap_rad[static_cast<std::size_t>(k)];
-      cone += bk / nb;
-      b1c += 2.0 * bk * std::cos(psi) / nb;
-      b1s += 2.0 * bk * std::sin(psi) / nb;
-    }
-    out->coning_rad = cone;
-    out->flap_1c_rad = b1c;
-    out->flap_1s_rad = b1s;
-    out->azimuth_rad = x.rotor.azimuth_rad;
-    out->rotor_speed_radps = big_omega;
-    const double vt = v_air.norm();
-    out->airspeed_mps = vt;
-    out->angle_of_attack_rad = std::atan2(v_air.z(), v_air.x());
-    out->sideslip_rad = vt > 1e-6 ? std::asin(std::clamp(v_air.y() / vt, -1.0, 1.0)) : 0.0;
-    out->accel_body_mps2 = a_cg;
-    out->alpha_body_radps2 = alpha;
-    out->specific_force_body_mps2 = a_cg - gravity_body;
-    out->rotor_accel_radps2 = rotor_accel;
-    out->air_density_kgpm3 = rho;
+void Model::fill_outputs(const State& x, const Eval& ev, const RotorLoads& rl, const TailRotorLoads& tr,
+                         const EngineTorques& en, const Accelerations& acc, Outputs& out) const noexcept {
+  const int nb = p_.main_rotor.blade_count;
+  const double big_omega = ev.big_omega;
+  out.thrust_N = rl.thrust;
+  out.main_rotor_torque_Nm = rl.torque_aero;
+  out.main_rotor_power_W = rl.torque_aero * big_omega;
+  out.tail_rotor_thrust_N = tr.thrust_N;
+  out.tail_rotor_torque_Nm = tr.torque_Nm;
+  out.tail_rotor_power_W = tr.power_W;
+  out.total_shaft_power_W = out.main_rotor_power_W + tr.power_W;
+  out.engine_power_W = en.q_eng * big_omega;
+  out.governor_torque_command_Nm = en.q_cmd;
+  double cone = 0.0, b1c = 0.0, b1s = 0.0;
+  for (int k = 0; k < nb; ++k) {
+    const double psi = x.rotor.azimuth_rad + 2.0 * kPi * k / nb;
+    const double bk = x.rotor.flap_rad[static_cast<std::size_t>(k)];
+    cone += bk / nb;
+    b1c += 2.0 * bk * std::cos(psi) / nb;
+    b1s += 2.0 * bk * std::sin(psi) / nb;
   }
+  out.coning_rad = cone;
+  out.flap_1c_rad = b1c;
+  out.flap_1s_rad = b1s;
+  out.azimuth_rad = x.rotor.azimuth_rad;
+  out.rotor_speed_radps = big_omega;
+  const Vec3& v_air = ev.v_air;
+  const double vt = v_air.norm();
+  out.airspeed_mps = vt;
+  out.angle_of_attack_rad = std::atan2(v_air.z(), v_air.x());
+  out.sideslip_rad = vt > 1e-6 ? std::asin(std::clamp(v_air.y() / vt, -1.0, 1.0)) : 0.0;
+  out.accel_body_mps2 = acc.a_cg;
+  out.alpha_body_radps2 = acc.alpha;
+  out.specific_force_body_mps2 = acc.a_cg - ev.gravity_body;
+  out.rotor_accel_radps2 = acc.rotor_accel;
+  out.air_density_kgpm3 = ev.rho;
 }
 
 void Model::evaluate(const State& state, const Inputs& inputs, Outputs& out) const noexcept {

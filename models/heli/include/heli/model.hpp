@@ -135,6 +135,31 @@ class Model {
  private:
   void derivatives(const State& x, const Inputs& in, double density, double speed_of_sound, bool captive, Derivative& d,
                    Outputs* out) const noexcept;
+  // The sections of one evaluation (model.cpp), in the order derivatives() calls them.
+  struct Eval;
+  struct BladeFrames;
+  struct RotorLoads;
+  struct TailRotorLoads;
+  struct AirframeLoads;
+  struct EngineTorques;
+  struct Accelerations;
+  Eval kinematics(const State& x, const Inputs& in, double density, bool captive) const noexcept;
+  void blade_frames(const State& x, const Inputs& in, const Eval& ev, BladeFrames& bf) const noexcept;
+  void element_loads(const Eval& ev, const BladeFrames& bf, std::size_t blade, RotorLoads& rl, Vec3& f_aero,
+                     Vec3& m_aero) const noexcept;
+  void blade_loads(const State& x, const Eval& ev, const BladeFrames& bf, RotorLoads& rl, Derivative& d,
+                   Outputs* out) const noexcept;
+  void hub_jacobians(const Eval& ev, RotorLoads& rl) const noexcept;
+  void inflow_rates(const Eval& ev, const RotorLoads& rl, Derivative& d, Outputs* out) const noexcept;
+  TailRotorLoads tail_rotor(const State& x, const Inputs& in, const Eval& ev, Derivative& d) const noexcept;
+  AirframeLoads airframe(const Eval& ev) const noexcept;
+  EngineTorques engines(const State& x, const Eval& ev, Derivative& d) const noexcept;
+  Accelerations coupled_solve(const State& x, const Inputs& in, const Eval& ev, const RotorLoads& rl,
+                              const TailRotorLoads& tr, const AirframeLoads& af, const EngineTorques& en,
+                              Derivative& d) const noexcept;
+  void body_derivatives(const State& x, const Eval& ev, const Accelerations& acc, Derivative& d) const noexcept;
+  void fill_outputs(const State& x, const Eval& ev, const RotorLoads& rl, const TailRotorLoads& tr,
+                    const EngineTorques& en, const Accelerations& acc, Outputs& out) const noexcept;
   Status integrate(State& state, const Inputs& in, double dt, bool captive, Outputs* out) const noexcept;
 
   Params p_;
