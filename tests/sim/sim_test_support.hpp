@@ -31,9 +31,11 @@ inline tasks::SimSetup default_setup() {
 }
 
 // Runs `ticks` of the simulation's schedule on `clock`, the dynamics row's
-// task replaced by `dynamics_wrapper` (null: as is). Returns the rows' count.
+// task replaced by `dynamics_wrapper` (null: as is). With `stop_when_finished`
+// the mission's end stops the run, as in `hsim run`; without, every tick runs
+// (and that is checked). Returns the rows' count.
 inline std::size_t run_schedule(tasks::Simulation& sim, std::uint64_t ticks, rt::Task* dynamics_wrapper = nullptr,
-                                rt::ClockKind clock = rt::ClockKind::kVirtual) {
+                                rt::ClockKind clock = rt::ClockKind::kVirtual, bool stop_when_finished = false) {
   auto rows = sim.schedule();
   EXPECT_EQ(rows[0].spec.name, "dynamics");
   if (dynamics_wrapper != nullptr) rows[0].task = dynamics_wrapper;
@@ -42,8 +44,10 @@ inline std::size_t run_schedule(tasks::Simulation& sim, std::uint64_t ticks, rt:
   o.rt_policy = rt::RtPolicy::kOff;
   o.tick_ns = static_cast<rt::Nanos>(std::llround(sim.setup().dt_s * 1e9));
   rt::Executive ex(rows, o);
+  if (stop_when_finished) sim.attach(&ex);
   EXPECT_TRUE(ex.run(ticks)) << ex.error();
-  EXPECT_EQ(ex.stats(0).releases.load(), ticks);
+  sim.attach(nullptr);
+  if (!stop_when_finished) EXPECT_EQ(ex.stats(0).releases.load(), ticks);
   return rows.size();
 }
 

@@ -168,7 +168,7 @@ TEST(SimulationTakeover, AHumanMovingTheStickTakesOverWithoutAStep) {
   w.rest = 0.05f;
   w.step_size = 0.25f;  // 12.5 % of the cyclic's travel (-1..1): over the 10 % threshold
   w.move_tick = 1500;
-  test::run_schedule(sim, 3000, &w);
+  test::run_schedule(sim, 3000, &w, rt::ClockKind::kVirtual, true);
   ASSERT_EQ(w.states.size(), 3000u);
 
   // The script swinging the lateral cyclic by 80 % never took over; the
@@ -209,7 +209,7 @@ TEST(SimulationTakeover, TheAfcsDisengageButtonTakesOver) {
   Takeover w(test::dynamics_task(sim), latest, sim);
   w.rest = 0.0f;
   w.button_tick = 800;
-  test::run_schedule(sim, 1200, &w);
+  test::run_schedule(sim, 1200, &w, rt::ClockKind::kVirtual, true);
   const tasks::MissionStatus m = sim.mission();
   ASSERT_TRUE(m.taken_over);
   EXPECT_EQ(m.takeover_axis, -1);
@@ -226,7 +226,7 @@ TEST(SimulationTakeover, NoHumanSourceNoTakeover) {
   Takeover w(test::dynamics_task(sim), latest, sim);
   w.step_size = 0.9f;
   w.move_tick = 300;
-  test::run_schedule(sim, 1000, &w);
+  test::run_schedule(sim, 1000, &w, rt::ClockKind::kVirtual, true);
   EXPECT_FALSE(sim.mission().taken_over);
   EXPECT_FALSE(w.states.back().human_in_control);
 }

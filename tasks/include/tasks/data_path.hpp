@@ -7,9 +7,13 @@
 // The stick has one owner per stage, in one direction:
 //
 //   inceptors (I/O thread) ---+
-//   loader_inceptor (loading) +--> control selection --controls--> SAS --afcs--> dynamics (mix, rotor)
-//   pilot (autopilot) --------+    (first stage of the         (AFCS)
-//                                   dynamics step)
+//   loader_inceptor (loading) +--> control selection --controls--> SAS (AFCS) --afcs--+
+//   pilot (autopilot) --------+    (first stage of the      |                          v
+//                                   dynamics step)          +-- the selected stick --> mix -> rigging -> rotor
+//
+// `inceptors` is the app's (the rig's I/O thread owns it; SimSetup::inceptors);
+// every other channel is a member of DataPath. The time history leaves the
+// dynamics task through a ring (tasks/history.hpp), not a channel.
 //
 //   channel          publisher                    readers                          rate
 //   pilot            autopilot                    dynamics (control selection)     every 8 ticks

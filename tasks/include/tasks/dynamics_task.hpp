@@ -61,6 +61,7 @@ class DynamicsTask final : public rt::Task {
   // the merged inceptor sample (a human source).
   DynamicsTask(const SimSetup& setup, Models models, const heli::State& start, const pilot::Trim& trim,
                std::uint8_t loader_device, Io io);
+  DynamicsTask(SimSetup&&, Models, const heli::State&, const pilot::Trim&, std::uint8_t, Io) = delete;
 
   void step(const rt::TickContext& ctx) noexcept override;
 
