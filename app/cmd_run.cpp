@@ -77,7 +77,6 @@ void run(const Options& o) {
   if (o.duration_s > 0) overrides.push_back(fmt::format("mission.duration_s={}", o.duration_s));
   const std::string scenario = o.scenario.empty() ? config::default_scenario_path() : o.scenario;
   LoadedSetup setup = load_setup(scenario, overrides);
-  if (o.no_visual) setup.sim.visual_link.destinations.clear();
   // The rig is validated before anything runs: a bad file is an error that
   // names file, line and key.
   const std::string rig_path = o.rig.empty() ? setup.sim.scenario.resolve(setup.sim.scenario.rig_file) : o.rig;
@@ -110,17 +109,12 @@ void run(const Options& o) {
                                               : "");
     std::cout << "  trimming the start condition..." << std::flush;
   }
-  if (!o.visual_to.empty()) {  // protocol:host:port, replacing the default destination
-    config::VisualConfig vcfg;
-    for (const std::string& spec : o.visual_to) {
-      const auto a = spec.find(':');
-      const auto b = spec.rfind(':');
-      if (a == std::string::npos || b == a) throw std::runtime_error("--visual-to must be protocol:host:port (got " + spec + ")");
-      vcfg.destinations.push_back({spec.substr(0, a), spec.substr(a + 1, b - a - 1),
-                                   static_cast<std::uint16_t>(std::stoi(spec.substr(b + 1)))});
-    }
-    setup.sim.visual_link.destinations = to_link_config(vcfg).destinations;
+  // Visual output: the rig file's [visual] section (or the default), its
+  // destinations replaced by --visual-to; none with --no-visual.
+  if (rig_file.visual || !o.visual_to.empty()) {
+    apply_visual(rig_file.visual ? *rig_file.visual : config::default_visual(), o.visual_to, setup.sim);
   }
+  if (o.no_visual) setup.sim.visual_link.destinations.clear();
   // On the real clock the rig's inceptors run on their I/O thread (SCHED_FIFO
   // just above the dynamics task: it only reads and publishes); they fly when
   // the automatic pilot is off, and their input age is reported either way.
@@ -207,7 +201,7 @@ void add_run(CLI::App& app) {
   cmd->add_option("--rt", o.rt, "Real-time policy: off | try | require");
   cmd->add_option("--rig", o.rig, "Inceptor rig file (default: the scenario's, config/rig/default.toml)");
   cmd->add_option("--visual-to", o.visual_to,
-                  "Visual destination protocol:host:port (repeatable; replaces the default hsim-visual:127.0.0.1:5600)");
+                  "Visual destination protocol:host[:port] (repeatable; replaces the rig file's [visual] destinations, default hsim-visual:127.0.0.1:5600)");
   cmd->add_flag("--json", o.json, "Print the summary as JSON on stdout");
   cmd->add_flag("--quiet", o.quiet, "No human output");
   cmd->add_flag("--no-plots", o.no_plots, "Skip the PNG plots");

@@ -180,18 +180,9 @@ void run_visual_check(const Options& o) {
     config::Document doc(o.rig);
     vcfg = config::read_visual(doc.root().section("visual"));
   } else {
-    vcfg.destinations = {{"hsim-visual", "127.0.0.1", config::kDefaultHsimVisualPort}};
+    vcfg = config::default_visual();
   }
-  if (!o.to.empty()) {
-    vcfg.destinations.clear();
-    for (const std::string& spec : o.to) {  // protocol:host:port
-      const auto a = spec.find(':');
-      const auto b = spec.rfind(':');
-      if (a == std::string::npos || b == a) throw std::runtime_error("--to must be protocol:host:port (got " + spec + ")");
-      vcfg.destinations.push_back({spec.substr(0, a), spec.substr(a + 1, b - a - 1),
-                                   static_cast<std::uint16_t>(std::stoi(spec.substr(b + 1)))});
-    }
-  }
+  if (!o.to.empty()) vcfg.destinations = parse_destinations(o.to, "--to");
   hal::VisualLink link(to_link_config(vcfg));
   const rt::Nanos dt = ecfg.tick_ns();
   auto monitor = std::make_unique<hal::LatencyMonitor>(dt);

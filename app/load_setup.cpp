@@ -41,13 +41,9 @@ LoadedSetup load_setup(const std::string& scenario_path, const std::vector<std::
 
   out.executive = config::load_executive_config(s.scenario.resolve(s.scenario.executive_file), aircraft);
   s.dt_s = static_cast<double>(out.executive.tick_ns()) * 1e-9;
-  // Visual output: hsim-visual to 127.0.0.1:5600 unless configured (rig file
-  // [visual] section, config/rig/visual.md).
-  config::VisualConfig visual;
-  visual.destinations.push_back({"hsim-visual", "127.0.0.1", config::kDefaultHsimVisualPort});
-  s.visual_link = to_link_config(visual);
-  s.visual_origin = to_origin(visual);
-  s.visual_divisor = visual.divisor;
+  // Visual output: hsim-visual to 127.0.0.1:5600 until the rig file's
+  // [visual] section says otherwise (apply_visual, config/rig/visual.md).
+  apply_visual(config::default_visual(), {}, s);
   s.pilot.approach = s.scenario.approach == "stern" ? pilot::Approach::kStern : pilot::Approach::kPortQuarter;
   return out;
 }

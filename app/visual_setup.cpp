@@ -22,4 +22,29 @@ hal::VisualLinkConfig to_link_config(const config::VisualConfig& c) {
   return l;
 }
 
+std::vector<config::VisualDestinationConfig> parse_destinations(const std::vector<std::string>& specs,
+                                                                const char* option) {
+  std::vector<config::VisualDestinationConfig> out;
+  for (const std::string& spec : specs) {
+    try {
+      out.push_back(config::parse_visual_destination(spec));
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(std::string(option) + " " + spec + ": " + e.what());
+    }
+  }
+  return out;
+}
+
+void apply_visual(const config::VisualConfig& c, const std::vector<std::string>& visual_to, tasks::SimSetup& s) {
+  config::VisualConfig v = c;
+  if (!visual_to.empty()) {
+    v.destinations = parse_destinations(visual_to, "--visual-to");
+  } else if (!v.enabled) {
+    v.destinations.clear();
+  }
+  s.visual_link = to_link_config(v);
+  s.visual_origin = to_origin(v);
+  s.visual_divisor = v.divisor;
+}
+
 }  // namespace hsim::app

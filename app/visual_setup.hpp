@@ -3,9 +3,13 @@
 // configuration (hal): the same fields, checked once more by VisualLink.
 #include <numbers>
 
+#include <string>
+#include <vector>
+
 #include "config/visual_config.hpp"
 #include "hal/visual_geodesy.hpp"
 #include "hal/visual_link.hpp"
+#include "tasks/sim_setup.hpp"
 
 namespace hsim::app {
 
@@ -17,5 +21,16 @@ inline hal::VisualOrigin to_origin(const config::VisualConfig& c) noexcept {
   constexpr double k = std::numbers::pi / 180.0;
   return {c.origin_latitude_deg * k, c.origin_longitude_deg * k, c.origin_altitude_m};
 }
+
+// The visual output of a run: `c` (the rig file's [visual] section, or the
+// defaults: hsim-visual to 127.0.0.1:5600) with its destinations replaced by
+// `visual_to` when that is not empty ("protocol:host[:port]" each, as
+// --visual-to gives them); nothing is sent when [visual] enabled = false and
+// no --visual-to asks for it. Throws std::runtime_error naming a bad spec.
+void apply_visual(const config::VisualConfig& c, const std::vector<std::string>& visual_to, tasks::SimSetup& s);
+
+// Destinations from "protocol:host[:port]" specs; `option` names the flag in errors.
+std::vector<config::VisualDestinationConfig> parse_destinations(const std::vector<std::string>& specs,
+                                                                const char* option);
 
 }  // namespace hsim::app

@@ -329,6 +329,7 @@ RigFile read_rig(const Document& doc) {
     LoadingConfig l = read_loading(root.section("loading"));
     if (l.enabled) file.loading = std::move(l);
   }
+  if (root.has("visual")) file.visual = read_visual(root.section("visual"));
   doc.finish();
   return file;
 }

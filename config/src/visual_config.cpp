@@ -2,6 +2,9 @@
 
 #include <arpa/inet.h>
 
+#include <charconv>
+#include <stdexcept>
+
 namespace hsim::config {
 
 namespace {
@@ -31,17 +34,16 @@ VisualConfig read_visual(const Section& v) {
     dc.port = static_cast<std::uint16_t>(d.integer_or("port", default_port(dc.protocol), 1, 65535));
     c.destinations.push_back(dc);
   }
-  if (c.destinations.empty()) c.destinations.push_back({"hsim-visual", "127.0.0.1", kDefaultHsimVisualPort});
+  if (c.destinations.empty()) c.destinations = default_visual().destinations;
   bool fg_ship = false;
   for (const auto& d : c.destinations) fg_ship |= d.protocol == "flightgear-ship";
   if (auto fg = v.optional_section("flightgear")) {
     c.fg_ship_callsign = fg->string_or("ship_callsign", c.fg_ship_callsign);
     if (c.fg_ship_callsign.empty() || c.fg_ship_callsign.size() > 7) fg->fail("ship_callsign", "must be 1..7 characters");
-    c.fg_ship_model = fg->string_or("ship_model", "");
+    c.fg_ship_model = fg->string_or("ship_model", c.fg_ship_model);
     if (c.fg_ship_model.size() > 95) fg->fail("ship_model", "must be at most 95 characters");
+    if (fg_ship && c.fg_ship_model.empty()) fg->fail("ship_model", "must name a model (a path relative to FG_ROOT)");
   }
-  if (fg_ship && c.fg_ship_model.empty())
-    v.fail_here("a flightgear-ship destination needs [visual.flightgear] ship_model (a model path relative to FG_ROOT)");
   if (auto xp = v.optional_section("xplane")) {
     c.xplane_ship_index = static_cast<std::int32_t>(xp->integer_or("ship_index", c.xplane_ship_index, -1, 19));
     c.xplane_override_period_frames =
@@ -49,6 +51,42 @@ VisualConfig read_visual(const Section& v) {
   }
   c.send_buffer_bytes = static_cast<std::int32_t>(v.integer_or("send_buffer_bytes", 0, 0, 16 * 1024 * 1024));
   return c;
+}
+
+VisualConfig default_visual() {
+  VisualConfig c;
+  c.destinations.push_back({"hsim-visual", "127.0.0.1", kDefaultHsimVisualPort});
+  return c;
+}
+
+VisualDestinationConfig parse_visual_destination(const std::string& spec) {
+  const auto a = spec.find(':');
+  if (a == std::string::npos || a == 0) throw std::invalid_argument("must be protocol:host[:port] (got \"" + spec + "\")");
+  VisualDestinationConfig d;
+  d.protocol = spec.substr(0, a);
+  bool known = false;
+  for (const auto& p : kProtocols) known |= d.protocol == p;
+  if (!known) {
+    throw std::invalid_argument("unknown protocol \"" + d.protocol +
+                                "\" (one of hsim-visual, flightgear-fdm, flightgear-ship, xplane)");
+  }
+  const auto b = spec.find(':', a + 1);
+  d.host = spec.substr(a + 1, b == std::string::npos ? std::string::npos : b - a - 1);
+  in_addr addr{};
+  if (inet_pton(AF_INET, d.host.c_str(), &addr) != 1) {
+    throw std::invalid_argument("host must be a numeric IPv4 address (got \"" + d.host + "\")");
+  }
+  d.port = default_port(d.protocol);
+  if (b != std::string::npos) {
+    const std::string p = spec.substr(b + 1);
+    int port = 0;
+    const auto r = std::from_chars(p.data(), p.data() + p.size(), port);
+    if (r.ec != std::errc() || r.ptr != p.data() + p.size() || port < 1 || port > 65535) {
+      throw std::invalid_argument("port must be 1..65535 (got \"" + p + "\")");
+    }
+    d.port = static_cast<std::uint16_t>(port);
+  }
+  return d;
 }
 
 }  // namespace hsim::config

@@ -47,7 +47,9 @@ inline std::size_t run_schedule(tasks::Simulation& sim, std::uint64_t ticks, rt:
   if (stop_when_finished) sim.attach(&ex);
   EXPECT_TRUE(ex.run(ticks)) << ex.error();
   sim.attach(nullptr);
-  if (!stop_when_finished) EXPECT_EQ(ex.stats(0).releases.load(), ticks);
+  if (!stop_when_finished) {
+    EXPECT_EQ(ex.stats(0).releases.load(), ticks);
+  }
   return rows.size();
 }
 

@@ -4,6 +4,7 @@
 #include <sstream>
 #include <string>
 
+#include "config/rig_config.hpp"
 #include "config/toml_reader.hpp"
 #include "config/visual_config.hpp"
 
@@ -65,10 +66,50 @@ TEST(VisualConfig, ErrorsNameTheFileLineAndKey) {
       << error_of("[visual]\n[[visual.destination]]\nprotocol = \"fgfs\"\n");
   EXPECT_NE(error_of("[visual]\n[[visual.destination]]\nprotocol = \"xplane\"\nhost = \"xp.local\"\n").find("numeric IPv4"),
             std::string::npos);
-  EXPECT_NE(error_of("[visual]\n[[visual.destination]]\nprotocol = \"flightgear-ship\"\n").find("ship_model"),
+  EXPECT_NE(error_of("[visual]\n[[visual.destination]]\nprotocol = \"flightgear-ship\"\n[visual.flightgear]\nship_model = \"\"\n")
+                .find("rig.toml:5: visual.flightgear.ship_model"),
             std::string::npos);
   EXPECT_NE(error_of("[visual]\nport = 5600\n").find("visual.port"), std::string::npos);  // unknown key
   EXPECT_NE(error_of("[visual]\n[visual.flightgear]\nship_callsign = \"TOOLONGCS\"\n").find("1..7"), std::string::npos);
+}
+
+TEST(VisualConfig, TheShipGoesToFlightGearWithAnInstalledModelByDefault) {
+  // Debian's flightgear-data-models installs this frigate (with a flight deck) under FG_ROOT.
+  const Document doc = Document::from_string("[visual]\n[[visual.destination]]\nprotocol = \"flightgear-ship\"\n", "rig.toml");
+  const auto c = read_visual(doc.root().section("visual"));
+  doc.finish();
+  EXPECT_EQ(c.fg_ship_model, "Models/Maritime/Military/OliverPerryFFG.xml");
+  EXPECT_EQ(c.destinations.at(0).port, 5000);
+}
+
+TEST(VisualConfig, TheRigFileCarriesItsVisualSection) {
+  const auto with = hsim::config::load_rig_file_from_string("[visual]\ndivisor = 12\n", "rig.toml");
+  ASSERT_TRUE(with.visual.has_value());
+  EXPECT_EQ(with.visual->divisor, 12u);
+  EXPECT_FALSE(hsim::config::load_rig_file_from_string("", "rig.toml").visual.has_value());
+}
+
+TEST(VisualConfig, DestinationSpecsOfTheCommandLine) {
+  using hsim::config::parse_visual_destination;
+  const auto a = parse_visual_destination("flightgear-fdm:10.0.0.2:5511");
+  EXPECT_EQ(a.protocol, "flightgear-fdm");
+  EXPECT_EQ(a.host, "10.0.0.2");
+  EXPECT_EQ(a.port, 5511);
+  EXPECT_EQ(parse_visual_destination("xplane:127.0.0.1").port, 49000) << "the protocol's default port";
+  EXPECT_EQ(parse_visual_destination("flightgear-ship:127.0.0.1").port, 5000);
+  const auto message = [](const std::string& spec) {
+    try {
+      parse_visual_destination(spec);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(message("fgfs:127.0.0.1:5500").find("unknown protocol"), std::string::npos);
+  EXPECT_NE(message("xplane:xp.local").find("numeric IPv4"), std::string::npos);
+  EXPECT_NE(message("xplane:127.0.0.1:0").find("1..65535"), std::string::npos);
+  EXPECT_NE(message("xplane:127.0.0.1:49000x").find("1..65535"), std::string::npos);
+  EXPECT_NE(message("hsim-visual").find("protocol:host"), std::string::npos);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "config/motion_config.hpp"
+#include "config/visual_config.hpp"
 #include "hal/inceptor_rig.hpp"
 
 namespace hsim::config {
@@ -17,6 +18,7 @@ struct RigFile {
   hal::RigSpec inceptors;
   std::optional<MotionConfig> motion;
   std::optional<LoadingConfig> loading;
+  std::optional<VisualConfig> visual;  // the [visual] section, when the file has one
 };
 RigFile load_rig_file(const std::string& path);
 RigFile load_rig_file_from_string(const std::string& text, const std::string& virtual_path);

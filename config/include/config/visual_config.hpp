@@ -4,11 +4,14 @@
 // turns it into hal::VisualLinkConfig field by field (same names).
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "config/toml_reader.hpp"
 
 namespace hsim::config {
+
+inline constexpr std::string_view kDefaultFgShipModel = "Models/Maritime/Military/OliverPerryFFG.xml";
 
 struct VisualDestinationConfig {
   std::string protocol;          // "hsim-visual", "flightgear-fdm", "flightgear-ship", "xplane"
@@ -25,7 +28,10 @@ struct VisualConfig {
   double origin_altitude_m = 0.0;
   std::vector<VisualDestinationConfig> destinations;  // default: hsim-visual to 127.0.0.1:5600
   std::string fg_ship_callsign = "SHIP";
-  std::string fg_ship_model;     // required if a flightgear-ship destination is configured
+  // Relative to FG_ROOT. The default is a frigate with a flight deck that
+  // Debian's FlightGear installs (package flightgear-data-models:
+  // /usr/share/games/flightgear/Models/Maritime/Military/OliverPerryFFG.xml).
+  std::string fg_ship_model = std::string(kDefaultFgShipModel);
   std::int32_t xplane_ship_index = 1;
   std::uint32_t xplane_override_period_frames = 64;
   std::int32_t send_buffer_bytes = 0;
@@ -33,7 +39,15 @@ struct VisualConfig {
 
 inline constexpr std::uint16_t kDefaultHsimVisualPort = 5600;
 
+// What a rig file without [visual] gives: hsim-visual to 127.0.0.1:5600.
+VisualConfig default_visual();
+
 // Reads a [visual] table. Throws ConfigError (file:line: key: what).
 VisualConfig read_visual(const Section& visual);
+
+// "protocol:host:port" or "protocol:host" (the protocol's default port), as
+// `hsim run --visual-to` and `hsim visual-check --to` take it. Throws
+// std::invalid_argument naming what is wrong.
+VisualDestinationConfig parse_visual_destination(const std::string& spec);
 
 }  // namespace hsim::config
