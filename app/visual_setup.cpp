@@ -12,6 +12,7 @@ hal::VisualLinkConfig to_link_config(const config::VisualConfig& c) {
       throw std::runtime_error("visual: unknown protocol " + d.protocol);
     hd.host = d.host;
     hd.port = d.port;
+    hd.every_frames = d.every_frames;
     l.destinations.push_back(hd);
   }
   l.fg_ship_callsign = c.fg_ship_callsign;

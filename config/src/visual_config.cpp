@@ -32,6 +32,7 @@ VisualConfig read_visual(const Section& v) {
     in_addr a{};
     if (inet_pton(AF_INET, dc.host.c_str(), &a) != 1) d.fail("host", "must be a numeric IPv4 address (got \"" + dc.host + "\")");
     dc.port = static_cast<std::uint16_t>(d.integer_or("port", default_port(dc.protocol), 1, 65535));
+    dc.every_frames = static_cast<std::uint32_t>(d.integer_or("every_frames", 1, 1, 1000));
     c.destinations.push_back(dc);
   }
   if (c.destinations.empty()) c.destinations = default_visual().destinations;

@@ -98,6 +98,7 @@ void VisualLink::open_sockets() {
     addr.sin_family = AF_INET;
     addr.sin_port = htons(d.where.port);
     if (d.where.port == 0) throw VisualLinkError(describe(d.where) + ": port must be 1..65535");
+    if (d.where.every_frames == 0) throw VisualLinkError(describe(d.where) + ": every_frames must be >= 1");
     if (inet_pton(AF_INET, d.where.host.c_str(), &addr.sin_addr) != 1)
       throw VisualLinkError(describe(d.where) + ": host must be a numeric IPv4 address");
     d.fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
@@ -154,9 +155,11 @@ bool VisualLink::transmit(Destination& d, const Packet& p, VisualSendResult& r) 
 VisualSendResult VisualLink::send(const VisualFrame& f) noexcept {
   VisualSendResult r;
   constexpr double kDegPerRad = 180.0 / std::numbers::pi;
-  const bool refresh_overrides =
-      config_.xplane_override_period_frames > 0 && frames_ % config_.xplane_override_period_frames == 0;
   for (Destination& d : dest_) {
+    if (frames_ % d.where.every_frames != 0) continue;
+    const bool refresh_overrides =
+        config_.xplane_override_period_frames > 0 && d.frames_sent % config_.xplane_override_period_frames == 0;
+    ++d.frames_sent;
     switch (d.where.protocol) {
       case VisualProtocol::kHsimVisual: {
         auto buf = first<kHsimVisualBytes>(d.pose.bytes);

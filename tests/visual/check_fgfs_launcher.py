@@ -44,14 +44,15 @@ origin_longitude_deg = 5.9
 [[visual.destination]]
 protocol = "flightgear-fdm"
 port = 5511
+every_frames = 2
 
 [[visual.destination]]
 protocol = "flightgear-ship"
 port = 5011
 """)
     cmd = dry("--rig", rig)
-    # 12 ticks of 2.6 ms: 32 frames per second.
-    expect(cmd, ["--fdm=null", "--native-fdm=socket,in,32,,5511,udp", "--multiplay=in,32,127.0.0.1,5011",
+    # 12 ticks of 2.6 ms: 32 frames per second; one in 2 of them to FlightGear.
+    expect(cmd, ["--fdm=null", "--native-fdm=socket,in,16,,5511,udp", "--multiplay=in,16,127.0.0.1,5011",
                  "--multiplay=out,1,127.0.0.1,5013", "--lat=43.1", "--lon=5.9",
                  "--prop:/sim/rendering/static-lod/aimp-detailed=20000"], "from the rig file")
     cmd = dry("--rig", rig, "--lat", "50.0", "--rate-hz", "60", "--", "--timeofday=dusk")

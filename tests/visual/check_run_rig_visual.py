@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """hsim run takes the rig file's [visual] section: a mission started with a rig file whose
-[visual] section names a FlightGear FDM destination and a FlightGear ship destination (with its
-divisor, origin and callsign; the ship model left to its default) sends both streams there, at
-that divisor, placed at that origin; the helicopter's and the ship's poses decoded from the wire
+[visual] section names a FlightGear FDM destination (one frame in 2) and a FlightGear ship
+destination (with its divisor, origin and callsign; the ship model left to its default) sends
+both streams there, at those rates, placed at that origin; the helicopter's and the ship's poses decoded from the wire
 equal the run's history.csv at the same sim time; and a bad [visual] key is refused with
 file:line: key. Both streams are decoded from the documented layouts (FlightGear
 src/Network/net_fdm.hxx and src/MultiPlayer/mpmessages.hxx) with struct, independently of hsim.
@@ -120,6 +120,7 @@ origin_longitude_deg = {LON0}
 [[visual.destination]]
 protocol = "flightgear-fdm"
 port = {fdm_rx.getsockname()[1]}
+every_frames = 2
 
 [[visual.destination]]
 protocol = "flightgear-ship"
@@ -156,8 +157,9 @@ with tempfile.TemporaryDirectory() as tmp:
         fail(f"a bad [visual] key: exit {res.returncode}, stderr {res.stderr!r} (expected bad.toml:{line}: visual.divisor)")
 
 frames = visual_task[0]["releases"]
-if not (fdm and mp and len(fdm) == len(mp) == frames):
-    fail(f"{len(fdm)} FDM and {len(mp)} ship datagrams for {frames} visual frames")
+# The helicopter's stream gets one frame in 2 (every_frames), the ship's every frame.
+if not (fdm and mp and len(mp) == frames and len(fdm) == (frames + 1) // 2):
+    fail(f"{len(fdm)} FDM and {len(mp)} ship datagrams for {frames} visual frames (expected {(frames + 1) // 2} and {frames})")
 
 # The sim time of frame k: FGNetFDM carries none, the ship's message of the same frame does
 # (both destinations are sent in one frame, in order; loopback keeps each stream's order).
@@ -171,7 +173,7 @@ for k, pkt in enumerate(fdm):
     version, _, lon, lat, alt, agl, phi, theta, psi = struct.unpack_from(">II3d4f", pkt, 0)
     if version != 24:
         fail(f"FDM version {version}")
-    t = round(frame_time[k], 4)
+    t = round(frame_time[2 * k], 4)
     r = rows.get(t)
     if r is None:
         continue
@@ -219,5 +221,5 @@ for pkt in mp:
     checked += 1
 if checked < 0.9 * len(mp):
     fail(f"only {checked} of {len(mp)} ship frames had a history row at their time")
-print(f"ok: {len(fdm)} FDM and {len(mp)} ship datagrams from the rig file's [visual] section, at divisor {DIVISOR}, "
+print(f"ok: {len(fdm)} FDM (one frame in 2) and {len(mp)} ship datagrams from the rig file's [visual] section, at divisor {DIVISOR}, "
       f"placed at {LAT0} N {LON0} E, equal to history.csv")

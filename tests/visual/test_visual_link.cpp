@@ -100,6 +100,30 @@ TEST(VisualLink, AllProtocolsAtOnce) {
   EXPECT_EQ(link.frames(), 2u);
 }
 
+TEST(VisualLink, EveryFramesSendsOneFrameInN) {
+  // An image generator slower than the visual rate gets frames 0, N, 2N, ...; the
+  // others every frame. X-Plane's overrides are refreshed every period of its own frames.
+  UdpReceiver hs, fg, xp;
+  VisualLinkConfig c;
+  c.destinations = {{VisualProtocol::kHsimVisual, "127.0.0.1", hs.port()},
+                    {VisualProtocol::kFlightGearFdm, "127.0.0.1", fg.port(), 3},
+                    {VisualProtocol::kXPlane, "127.0.0.1", xp.port(), 2}};
+  c.xplane_ship_index = -1;
+  c.xplane_override_period_frames = 2;
+  VisualLink link(c);
+  for (std::uint64_t k = 0; k < 7; ++k) link.send(frame_n(k));
+  std::size_t n_hs = 0, n_fg = 0, n_vehx = 0, n_dref = 0;
+  for (auto d = hs.receive(); !d.empty(); d = hs.receive(100)) ++n_hs;
+  for (auto d = fg.receive(); !d.empty(); d = fg.receive(100)) ++n_fg;
+  for (auto d = xp.receive(); !d.empty(); d = xp.receive(100)) (d.size() == kXPlaneVehxBytes ? n_vehx : n_dref) += 1;
+  EXPECT_EQ(n_hs, 7u);
+  EXPECT_EQ(n_fg, 3u) << "frames 0, 3, 6";
+  EXPECT_EQ(n_vehx, 4u) << "frames 0, 2, 4, 6";
+  EXPECT_EQ(n_dref, 4u * 4u + 2u * 2u) << "4 values each time, the 2 overrides on its frames 0 and 2";
+  EXPECT_EQ(link.stats(1).datagrams_sent.load(), 3u);
+  EXPECT_EQ(link.frames(), 7u);
+}
+
 TEST(VisualLink, AbsentReceiverIsCountedNotWaitedFor) {
   VisualLink link(one(VisualProtocol::kHsimVisual, hsim::test::closed_port()));
   constexpr int kFrames = 2000;

@@ -17,6 +17,7 @@ struct VisualDestinationConfig {
   std::string protocol;          // "hsim-visual", "flightgear-fdm", "flightgear-ship", "xplane"
   std::string host = "127.0.0.1";
   std::uint16_t port = 0;
+  std::uint32_t every_frames = 1;  // one visual frame in N goes here
 };
 
 struct VisualConfig {

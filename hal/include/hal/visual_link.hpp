@@ -37,6 +37,10 @@ struct VisualDestination {
   VisualProtocol protocol = VisualProtocol::kHsimVisual;
   std::string host = "127.0.0.1";  // numeric IPv4 address
   std::uint16_t port = 0;
+  // One frame in N goes to this destination (frames 0, N, 2N, ...): for an
+  // image generator that draws fewer frames per second than the visual rate
+  // and would otherwise fall behind (FlightGear reads one packet per frame).
+  std::uint32_t every_frames = 1;
 };
 
 struct VisualLinkConfig {
@@ -99,6 +103,7 @@ class VisualLink {
   struct Destination {
     VisualDestination where;
     int fd = -1;
+    std::uint64_t frames_sent = 0;  // frames this destination was sent
     VisualDestinationStats stats;
     Packet pose;  // hsim-visual, FGNetFDM, FG MP or VEHX (heli)
     Packet ship;  // VEHX (ship), xplane only
