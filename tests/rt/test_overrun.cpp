@@ -4,6 +4,8 @@
 // dropped under run-late; run + skipped = due under skip-to-latest).
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "rt/executive.hpp"
 
 namespace {
@@ -52,7 +54,16 @@ TEST(Overrun, RunLateDropsNoReleaseAndCountsEveryLateOne) {
   EXPECT_GE(s.deadline_misses.load(), 20u);
   EXPECT_GE(s.late_releases.load(), 60u);
   EXPECT_GE(s.budget_overruns.load(), 20u);
-  EXPECT_GE(s.misses_by(hsim::rt::MissCause::kLongStep), 20u);
+  // Each miss is attributed to the largest of its three parts (checked on
+  // every logged miss below). The 20 overrunning jobs are long steps unless
+  // the machine took the CPU away from one of them for even longer (a
+  // virtual machine's host can stall the guest; seen once under a sanitizer
+  // with another test on the second core), so their count is printed, not
+  // asserted: timing is the machine's, the rule is the executive's.
+  std::printf("misses by cause: long step %llu, preempted %llu, late wake-up %llu\n",
+              static_cast<unsigned long long>(s.misses_by(hsim::rt::MissCause::kLongStep)),
+              static_cast<unsigned long long>(s.misses_by(hsim::rt::MissCause::kPreempted)),
+              static_cast<unsigned long long>(s.misses_by(hsim::rt::MissCause::kLateWakeup)));
   // Each miss is logged in full (up to kMissLogSize): the overrunning jobs
   // (release % 10 == 5, tick = release here) are among them, with their
   // own CPU time over the period and the cause long step.
@@ -61,6 +72,11 @@ TEST(Overrun, RunLateDropsNoReleaseAndCountsEveryLateOne) {
   std::uint32_t long_steps = 0;
   for (std::uint32_t i = 0; i < logged; ++i) {
     const hsim::rt::MissRecord& r = s.miss_log[i];
+    const hsim::rt::MissCause largest =
+        r.wakeup_late_ns >= r.cpu_ns && r.wakeup_late_ns >= r.preempted_ns ? hsim::rt::MissCause::kLateWakeup
+        : r.preempted_ns > r.cpu_ns                                        ? hsim::rt::MissCause::kPreempted
+                                                                           : hsim::rt::MissCause::kLongStep;
+    EXPECT_EQ(r.cause, largest) << "tick " << r.tick << ": the cause is the largest part of the response";
     if (r.cause != hsim::rt::MissCause::kLongStep) continue;
     ++long_steps;
     EXPECT_EQ(r.tick % 10, 5u) << "a long step is one of the burning releases";
