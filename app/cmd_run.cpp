@@ -111,9 +111,7 @@ void run(const Options& o) {
   }
   // Visual output: the rig file's [visual] section (or the default), its
   // destinations replaced by --visual-to; none with --no-visual.
-  if (rig_file.visual || !o.visual_to.empty()) {
-    apply_visual(rig_file.visual ? *rig_file.visual : config::default_visual(), o.visual_to, setup.sim);
-  }
+  apply_visual(rig_file.visual.value_or(config::default_visual()), o.visual_to, setup.sim);
   if (o.no_visual) setup.sim.visual_link.destinations.clear();
   // On the real clock the rig's inceptors run on their I/O thread (SCHED_FIFO
   // just above the dynamics task: it only reads and publishes); they fly when

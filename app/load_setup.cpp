@@ -6,7 +6,6 @@
 #include "config/ship_config.hpp"
 #include "config/toml_reader.hpp"
 #include "load_setup.hpp"
-#include "visual_setup.hpp"
 
 namespace hsim::app {
 
@@ -41,9 +40,6 @@ LoadedSetup load_setup(const std::string& scenario_path, const std::vector<std::
 
   out.executive = config::load_executive_config(s.scenario.resolve(s.scenario.executive_file), aircraft);
   s.dt_s = static_cast<double>(out.executive.tick_ns()) * 1e-9;
-  // Visual output: hsim-visual to 127.0.0.1:5600 until the rig file's
-  // [visual] section says otherwise (apply_visual, config/rig/visual.md).
-  apply_visual(config::default_visual(), {}, s);
   s.pilot.approach = s.scenario.approach == "stern" ? pilot::Approach::kStern : pilot::Approach::kPortQuarter;
   return out;
 }

@@ -2,6 +2,7 @@
 // Loads everything a simulation run needs from a scenario file and its
 // command-line overrides: the aircraft (with its landing gear), the ship, the
 // sea, the executive settings. Errors are ConfigError (file:line: key: why).
+// The visual output comes from the rig file (apply_visual, visual_setup.hpp).
 #include <string>
 #include <vector>
 

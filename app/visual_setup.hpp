@@ -1,11 +1,10 @@
 #pragma once
 // From the rig file's [visual] section (config) to the visual link's
 // configuration (hal): the same fields, checked once more by VisualLink.
-#include <numbers>
-
 #include <string>
 #include <vector>
 
+#include "common/units.hpp"
 #include "config/visual_config.hpp"
 #include "hal/visual_geodesy.hpp"
 #include "hal/visual_link.hpp"
@@ -18,8 +17,7 @@ namespace hsim::app {
 hal::VisualLinkConfig to_link_config(const config::VisualConfig& c);
 
 inline hal::VisualOrigin to_origin(const config::VisualConfig& c) noexcept {
-  constexpr double k = std::numbers::pi / 180.0;
-  return {c.origin_latitude_deg * k, c.origin_longitude_deg * k, c.origin_altitude_m};
+  return {units::deg_to_rad(c.origin_latitude_deg), units::deg_to_rad(c.origin_longitude_deg), c.origin_altitude_m};
 }
 
 // The visual output of a run: `c` (the rig file's [visual] section, or the
