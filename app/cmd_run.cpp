@@ -94,6 +94,10 @@ void run(const Options& o) {
   const std::string dir = o.report_dir.empty() ? timestamped_report_dir(setup.sim.scenario.name) : o.report_dir;
   std::filesystem::create_directories(dir);
 
+  // Visual output: the rig file's [visual] section (or the default), its
+  // destinations replaced by --visual-to; none with --no-visual.
+  apply_visual(rig_file.visual.value_or(config::default_visual()), o.visual_to, setup.sim);
+  if (o.no_visual) setup.sim.visual_link.destinations.clear();
   if (!o.json && !o.quiet) {
     std::cout << fmt::format("hsim run: {} ({})\n", setup.sim.scenario.name, setup.sim.scenario.description);
     std::cout << fmt::format("  sea state {}, ship {:.0f} kt, {} approach, seed {}, {} clock, dt {:.3f} ms\n",
@@ -107,12 +111,18 @@ void run(const Options& o) {
                              rig_file.loading ? fmt::format(", control loader at {}:{}", rig_file.loading->link.host,
                                                             rig_file.loading->link.port)
                                               : "");
+    std::string visual;
+    for (const auto& d : setup.sim.visual_link.destinations) {
+      visual += fmt::format("{}{} -> {}:{}{}", visual.empty() ? "" : ", ", hal::to_string(d.protocol), d.host, d.port,
+                            d.every_frames > 1 ? fmt::format(" (1 frame in {})", d.every_frames) : "");
+    }
+    const hal::VisualOrigin& at = setup.sim.visual_origin;
+    std::cout << fmt::format("  visual: {}; world at {:.4f} {} {:.4f} {}, {}\n", visual.empty() ? "none" : visual,
+                             std::fabs(units::rad_to_deg(at.latitude_rad)), at.latitude_rad < 0 ? 'S' : 'N',
+                             std::fabs(units::rad_to_deg(at.longitude_rad)), at.longitude_rad < 0 ? 'W' : 'E',
+                             config::format_utc(at.utc_at_zero_s));
     std::cout << "  trimming the start condition..." << std::flush;
   }
-  // Visual output: the rig file's [visual] section (or the default), its
-  // destinations replaced by --visual-to; none with --no-visual.
-  apply_visual(rig_file.visual.value_or(config::default_visual()), o.visual_to, setup.sim);
-  if (o.no_visual) setup.sim.visual_link.destinations.clear();
   // On the real clock the rig's inceptors run on their I/O thread (SCHED_FIFO
   // just above the dynamics task: it only reads and publishes); they fly when
   // the automatic pilot is off, and their input age is reported either way.

@@ -192,7 +192,7 @@ void run_visual_check(const Options& o) {
   const auto specs = tasks::flight_task_specs();
   Dynamics dyn(samples, state, static_cast<rt::Nanos>(o.load_us * 1e3));
   Busy sas(static_cast<rt::Nanos>(o.load_us * 0.25e3));
-  Visual vis(state, link, *monitor, to_origin(vcfg));
+  Visual vis(state, link, *monitor, to_origin(vcfg, config::ScenarioConfig{}));
   Busy ap(static_cast<rt::Nanos>(o.load_us * 0.75e3));
   std::vector<rt::ScheduledTask> table = {{specs[0], &dyn}, {specs[1], &sas}, {specs[2], &vis}, {specs[3], &ap}};
   table[0].spec.budget_us = static_cast<std::uint32_t>(std::ceil(o.load_us * 1.25 + 20));

@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "common/units.hpp"
+#include "config/scenario_config.hpp"
 #include "gnuplot.hpp"
 #include "rt/report.hpp"
 
@@ -241,6 +242,13 @@ nlohmann::json write_run_report(const std::string& dir, const LoadedSetup& setup
       {"scenario", sc.name},
       {"scenario_file", sc.path},
       {"seed", sc.seed},
+      // Where and when the visual systems put the scenario (the scenario's
+      // [place], or the rig's [visual] origin and utc).
+      {"place",
+       {{"latitude_deg", sim.setup().visual_origin.latitude_rad * units::kDegPerRad},
+        {"longitude_deg", sim.setup().visual_origin.longitude_rad * units::kDegPerRad},
+        {"sea_surface_altitude_m", sim.setup().visual_origin.altitude_m},
+        {"utc_at_start", config::format_utc(sim.setup().visual_origin.utc_at_zero_s)}}},
       {"clock", exec["clock"]},
       {"interrupted", interrupted},
       {"mission", mission},

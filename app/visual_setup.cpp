@@ -44,7 +44,7 @@ void apply_visual(const config::VisualConfig& c, const std::vector<std::string>&
     v.destinations.clear();
   }
   s.visual_link = to_link_config(v);
-  s.visual_origin = to_origin(v);
+  s.visual_origin = to_origin(v, s.scenario);
   s.visual_divisor = v.divisor;
 }
 

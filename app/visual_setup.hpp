@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "common/units.hpp"
+#include "config/scenario_config.hpp"
 #include "config/visual_config.hpp"
 #include "hal/visual_geodesy.hpp"
 #include "hal/visual_link.hpp"
@@ -16,8 +17,13 @@ namespace hsim::app {
 // already rejected those with file:line).
 hal::VisualLinkConfig to_link_config(const config::VisualConfig& c);
 
-inline hal::VisualOrigin to_origin(const config::VisualConfig& c) noexcept {
-  return {units::deg_to_rad(c.origin_latitude_deg), units::deg_to_rad(c.origin_longitude_deg), c.origin_altitude_m};
+// Where and when the world is: the rig's [visual] origin and utc where it
+// gives them (a site whose scenery covers one place), else the scenario's
+// [place] (config/scenarios/README.md).
+inline hal::VisualOrigin to_origin(const config::VisualConfig& c, const config::ScenarioConfig& sc) noexcept {
+  return {units::deg_to_rad(c.origin_latitude_deg.value_or(sc.place_latitude_deg)),
+          units::deg_to_rad(c.origin_longitude_deg.value_or(sc.place_longitude_deg)), c.origin_altitude_m,
+          c.utc_s.value_or(sc.place_utc_s)};
 }
 
 // The visual output of a run: `c` (the rig file's [visual] section, or the

@@ -1,6 +1,10 @@
 #include "config/scenario_config.hpp"
 
+#include <chrono>
+#include <cmath>
 #include <filesystem>
+
+#include <fmt/format.h>
 
 #include "config/executive_config.hpp"
 #include "config/toml_reader.hpp"
@@ -47,6 +51,11 @@ ScenarioConfig load_scenario(const std::string& path, const std::vector<std::str
     c.wind_speed_kt = wind->number_or("speed_kt", c.wind_speed_kt, Range::closed(0.0, 80.0));
     c.wind_from_deg = wind->number_or("from_deg", c.wind_from_deg, Range::closed(-360.0, 360.0));
   }
+  if (auto place = root.optional_section("place")) {
+    c.place_latitude_deg = place->number_or("latitude_deg", c.place_latitude_deg, Range::closed(-89.0, 89.0));
+    c.place_longitude_deg = place->number_or("longitude_deg", c.place_longitude_deg, Range::closed(-180.0, 180.0));
+    c.place_utc_s = place->utc_or("utc", c.place_utc_s);
+  }
   if (auto m = root.optional_section("mission")) {
     c.approach = m->choice("approach", {"stern", "port-quarter"}, c.approach);
     c.start_x_m = m->number_or("start_x_m", c.start_x_m, Range::closed(-5000.0, 5000.0));
@@ -59,6 +68,24 @@ ScenarioConfig load_scenario(const std::string& path, const std::vector<std::str
   }
   doc.finish();
   return c;
+}
+
+std::string format_utc(double utc_s) {
+  using namespace std::chrono;
+  const double day = std::floor(utc_s / 86400.0);
+  const double second = utc_s - day * 86400.0;
+  const year_month_day ymd{sys_days{days{static_cast<int>(day)}}};
+  const int whole = static_cast<int>(std::floor(second));
+  const double fraction = second - whole;
+  std::string text = fmt::format("{:04d}-{:02d}-{:02d}T{:02d}:{:02d}:{:02d}", static_cast<int>(ymd.year()),
+                                 static_cast<unsigned>(ymd.month()), static_cast<unsigned>(ymd.day()), whole / 3600,
+                                 whole / 60 % 60, whole % 60);
+  if (fraction > 5e-7) {
+    std::string f = fmt::format("{:.6f}", fraction).substr(1);  // ".500000"
+    while (f.back() == '0') f.pop_back();
+    text += f;
+  }
+  return text + "Z";
 }
 
 std::string default_scenario_path() { return config_dir() + "/scenarios/port-quarter-12kt.toml"; }

@@ -1,5 +1,6 @@
 #include "config/toml_reader.hpp"
 
+#include <chrono>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -117,6 +118,23 @@ std::string Section::string(std::string_view key) const {
 
 std::string Section::string_or(std::string_view key, std::string fallback) const {
   return has(key) ? string(key) : fallback;
+}
+
+double Section::utc_or(std::string_view key, double fallback) const {
+  const toml::node* n = get(key);
+  if (n == nullptr) return fallback;
+  const auto* node = n->as_date_time();
+  const toml::date_time* dt = node != nullptr ? &node->get() : nullptr;
+  if (dt == nullptr || !dt->offset) {
+    fail(key, fmt::format("must be a TOML date-time with a UTC offset, e.g. 2026-06-21T08:00:00Z (got {})",
+                          dt == nullptr ? type_name(*n) : "a local date-time"));
+  }
+  using namespace std::chrono;
+  const year_month_day ymd{year{dt->date.year}, month{dt->date.month}, day{dt->date.day}};
+  if (!ymd.ok()) fail(key, "is not a calendar date");
+  const double days = static_cast<double>(sys_days{ymd}.time_since_epoch().count());
+  const double seconds = dt->time.hour * 3600.0 + dt->time.minute * 60.0 + dt->time.second + dt->time.nanosecond * 1e-9;
+  return days * 86400.0 + seconds - dt->offset->minutes * 60.0;
 }
 
 std::string Section::choice(std::string_view key, const std::vector<std::string>& allowed, std::string fallback) const {

@@ -21,9 +21,16 @@ VisualConfig read_visual(const Section& v) {
   VisualConfig c;
   c.enabled = v.boolean_or("enabled", true);
   c.divisor = static_cast<std::uint32_t>(v.integer_or("divisor", c.divisor, 1, 1000));
-  c.origin_latitude_deg = v.number_or("origin_latitude_deg", 0.0, Range::closed(-89.0, 89.0));
-  c.origin_longitude_deg = v.number_or("origin_longitude_deg", 0.0, Range::closed(-180.0, 180.0));
+  if (v.has("origin_latitude_deg") != v.has("origin_longitude_deg")) {
+    const char* given = v.has("origin_latitude_deg") ? "origin_latitude_deg" : "origin_longitude_deg";
+    v.fail(given, "give origin_latitude_deg and origin_longitude_deg together (or neither: the scenario's [place])");
+  }
+  if (v.has("origin_latitude_deg")) {
+    c.origin_latitude_deg = v.number("origin_latitude_deg", Range::closed(-89.0, 89.0));
+    c.origin_longitude_deg = v.number("origin_longitude_deg", Range::closed(-180.0, 180.0));
+  }
   c.origin_altitude_m = v.number_or("origin_altitude_m", 0.0, Range::closed(-500.0, 9000.0));
+  if (v.has("utc")) c.utc_s = v.utc_or("utc", 0.0);
   for (const Section& d : v.array_of_tables("destination", 0)) {
     VisualDestinationConfig dc;
     dc.protocol = d.choice("protocol", kProtocols, "");

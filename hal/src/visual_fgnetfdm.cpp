@@ -92,7 +92,10 @@ std::size_t encode_fgnetfdm(const VisualFrame& f, std::span<std::byte, kFgNetFdm
   for (int i = 1; i < 4; ++i) w.u32(0);
   w.f32(rotor_rpm);              // 140 rpm[0]
   for (int i = 1; i < 4; ++i) w.f32(0.0);
-  for (int i = 0; i < 8 * 4; ++i) w.f32(0.0);  // 156 fuel_flow .. oil_px [4 each]
+  for (int i = 0; i < 5 * 4; ++i) w.f32(0.0);  // 156 fuel_flow, fuel_px, egt, cht, mp_osi [4 each]
+  w.f32(static_cast<double>(fg_frame_tag(f.seq)));  // 236 tit[0]: the frame tag FlightGear echoes
+  for (int i = 1; i < 4; ++i) w.f32(0.0);
+  for (int i = 0; i < 2 * 4; ++i) w.f32(0.0);  // 252 oil_temp, oil_px [4 each]
   w.u32(0);                      // 284 num_tanks
   for (int i = 0; i < 4; ++i) w.f32(0.0);      // 288 fuel_quantity
   w.u32(3);                      // 304 num_wheels
@@ -100,7 +103,7 @@ std::size_t encode_fgnetfdm(const VisualFrame& f, std::span<std::byte, kFgNetFdm
   for (int i = 0; i < 3; ++i) w.f32(1.0);      // 320 gear_pos (down)
   for (int i = 0; i < 3; ++i) w.f32(0.0);      // 332 gear_steer
   for (int i = 0; i < 3; ++i) w.f32(0.0);      // 344 gear_compression
-  w.u32(0);                      // 356 cur_time
+  w.u32(f.utc_s > 0.0 && f.utc_s < 4294967296.0 ? static_cast<std::uint32_t>(f.utc_s) : 0u);  // 356 cur_time
   w.i32(0);                      // 360 warp
   w.f32(0.0);                    // 364 visibility
   w.f32(h.cyclic_longitudinal);  // 368 elevator
@@ -135,6 +138,9 @@ bool decode_fgnetfdm_pose(std::span<const std::byte> b, FgNetFdmPose& out) noexc
   out.phi_rad = std::bit_cast<float>(be32(36));
   out.theta_rad = std::bit_cast<float>(be32(40));
   out.psi_rad = std::bit_cast<float>(be32(44));
+  const float tag = std::bit_cast<float>(be32(kFgNetFdmTagOffset));
+  out.tag = tag >= 0.0f && tag < static_cast<float>(kFgFrameTagModulus) ? static_cast<std::uint32_t>(tag) : 0u;
+  out.cur_time = be32(356);
   return true;
 }
 

@@ -74,6 +74,7 @@ std::array<double, 3> quat_rotate_inverse(const std::array<double, 4>& q, const 
 }
 
 void complete_visual_frame(VisualFrame& f, const VisualOrigin& origin) noexcept {
+  f.utc_s = origin.utc_at_zero_s + f.sim_time_s;
   const Geodetic gh = geodetic_from_ned(origin, f.heli.position_ned_m);
   f.heli.latitude_rad = gh.latitude_rad;
   f.heli.longitude_rad = gh.longitude_rad;

@@ -1,4 +1,4 @@
-// hsim-visual version 1: the layout is docs/hsim-visual.md; the offsets in
+// hsim-visual version 2: the layout is docs/hsim-visual.md; the offsets in
 // the comments are that document's table.
 #include <cstring>
 
@@ -12,8 +12,9 @@ namespace {
 constexpr std::uint32_t kFlagWeightOnWheels = 1u << 0;
 
 // docs/hsim-visual.md: 8-byte header, 5 u64/f64 identification fields, 6 i64
-// timestamps, 2 u32, 37 f64 helicopter, 25 f64 ship and deck, 9 f64 HUD, 2 u32.
-static_assert(kHsimVisualBytes == 8 + 5 * 8 + 6 * 8 + 2 * 4 + 37 * 8 + 25 * 8 + 9 * 8 + 2 * 4);
+// timestamps, 2 u32, 37 f64 helicopter, 25 f64 ship and deck, 9 f64 HUD, 2 u32;
+// version 2 adds the f64 UTC.
+static_assert(kHsimVisualBytes == 8 + 5 * 8 + 6 * 8 + 2 * 4 + 37 * 8 + 25 * 8 + 9 * 8 + 2 * 4 + 8);
 static_assert(kHsimVisualSendTimeOffset == 8 + 5 * 8 + 5 * 8);
 
 class LeWriter {
@@ -120,7 +121,8 @@ std::size_t encode_hsim_visual(const VisualFrame& f, std::span<std::byte, kHsimV
   w.f64(u.bearing_to_spot_rad);                          // 664
   w.u32(static_cast<std::uint32_t>(u.landing_cue));      // 672
   w.u32(0);                                              // 676 reserved
-  return 4 + w.size();                                   // 680
+  w.f64(f.utc_s);                                        // 680 (version 2)
+  return 4 + w.size();                                   // 688
 }
 
 void set_hsim_visual_send_time(std::span<std::byte, kHsimVisualBytes> packet, std::int64_t t_ns) noexcept {
@@ -204,6 +206,8 @@ HsimDecodeStatus decode_hsim_visual(std::span<const std::byte> d, VisualFrame& f
   u.bearing_to_spot_rad = r.f64();
   const std::uint32_t cue = r.u32();
   u.landing_cue = cue <= 3 ? static_cast<LandingCue>(cue) : LandingCue::kUnavailable;
+  r.u32();  // reserved
+  f.utc_s = r.f64();
   return HsimDecodeStatus::kOk;
 }
 

@@ -2,6 +2,7 @@
 
 #include <arpa/inet.h>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <fcntl.h>
@@ -40,6 +41,23 @@ constexpr const char* kOverridePaths[] = {
     "sim/operation/override/override_planepath[0]",
     "sim/flightmodel2/engines/prop_disc/override[0]",
 };
+// X-Plane's clock: off the PC's clock, then the day of the year (0 = 1
+// January) and the seconds since midnight UTC.
+constexpr const char* kClockPaths[] = {
+    "sim/time/use_system_time",
+    "sim/time/local_date_days",
+    "sim/time/zulu_time_sec",
+};
+
+// Day of the year (0 = 1 January) and seconds since midnight of a UTC.
+void utc_day_and_second(double utc_s, int& day_of_year, double& second_of_day) noexcept {
+  using namespace std::chrono;
+  const double day = std::floor(utc_s / 86400.0);
+  second_of_day = utc_s - day * 86400.0;
+  const sys_days d{days{static_cast<int>(day)}};
+  const year_month_day ymd{d};
+  day_of_year = static_cast<int>((d - sys_days{ymd.year() / January / 1}).count());
+}
 
 std::string describe(const VisualDestination& d) {
   return std::string(to_string(d.protocol)) + " -> " + d.host + ":" + std::to_string(d.port);
@@ -117,6 +135,8 @@ void VisualLink::open_sockets() {
         d.drefs[k].size = encode_dref(0.0f, kDrefPaths[k], first<kXPlaneDrefBytes>(d.drefs[k].bytes));
       for (std::size_t k = 0; k < d.overrides.size(); ++k)
         d.overrides[k].size = encode_dref(1.0f, kOverridePaths[k], first<kXPlaneDrefBytes>(d.overrides[k].bytes));
+      for (std::size_t k = 0; k < d.clock.size(); ++k)
+        d.clock[k].size = encode_dref(0.0f, kClockPaths[k], first<kXPlaneDrefBytes>(d.clock[k].bytes));
     }
   }
 }
@@ -190,6 +210,14 @@ VisualSendResult VisualLink::send(const VisualFrame& f) noexcept {
         }
         if (refresh_overrides) {
           for (const Packet& o : d.overrides) transmit(d, o, r);
+          if (f.utc_s > 0.0) {
+            int day = 0;
+            double second = 0.0;
+            utc_day_and_second(f.utc_s, day, second);
+            set_dref_value(first<kXPlaneDrefBytes>(d.clock[kClockDateDays].bytes), static_cast<float>(day));
+            set_dref_value(first<kXPlaneDrefBytes>(d.clock[kClockZuluSec].bytes), static_cast<float>(second));
+            for (const Packet& c : d.clock) transmit(d, c, r);
+          }
         }
         double az_deg = std::fmod(f.heli.rotor_azimuth_rad * kDegPerRad, 360.0);
         if (az_deg < 0.0) az_deg += 360.0;

@@ -49,3 +49,28 @@ TEST(ScenarioConfig, CommandLineOverridesAreValidatedLikeTheFile) {
   EXPECT_THROW(hsim::config::load_scenario(path, {"ship.speed_knots=3"}), hsim::config::ConfigError);
   EXPECT_THROW(hsim::config::load_scenario(path, {"noequals"}), hsim::config::ConfigError);
 }
+
+namespace {
+TEST(ScenarioConfig, PlaceAndTimeOfDay) {
+  // The four missions: Ligurian Sea off La Spezia, 2026-06-21T08:00:00Z.
+  const auto c = hsim::config::load_scenario(hsim::config::default_scenario_path());
+  EXPECT_DOUBLE_EQ(c.place_latitude_deg, 43.95);
+  EXPECT_DOUBLE_EQ(c.place_longitude_deg, 9.80);
+  EXPECT_DOUBLE_EQ(c.place_utc_s, 1782028800.0);  // date -u -d 2026-06-21T08:00:00Z +%s
+  EXPECT_EQ(hsim::config::format_utc(c.place_utc_s), "2026-06-21T08:00:00Z");
+  EXPECT_EQ(hsim::config::format_utc(1782028812.5), "2026-06-21T08:00:12.5Z");
+  EXPECT_EQ(hsim::config::format_utc(hsim::config::kDefaultUtcS), "2000-01-01T12:00:00Z");
+  EXPECT_EQ(hsim::config::format_utc(951782400.0), "2000-02-29T00:00:00Z");  // a leap day
+  // --set takes a TOML date-time like the file, offsets included.
+  const auto o = hsim::config::load_scenario(hsim::config::default_scenario_path(),
+                                             {"place.utc=2026-12-21T18:30:00+01:00", "place.latitude_deg=-33.9"});
+  EXPECT_DOUBLE_EQ(o.place_utc_s, 1797874200.0);  // 2026-12-21T17:30:00Z
+  EXPECT_DOUBLE_EQ(o.place_latitude_deg, -33.9);
+  try {
+    hsim::config::load_scenario(hsim::config::default_scenario_path(), {"place.utc=2026-06-21"});
+    FAIL() << "accepted a date without a time";
+  } catch (const hsim::config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("place.utc: must be a TOML date-time with a UTC offset"), std::string::npos) << e.what();
+  }
+}
+}  // namespace

@@ -57,7 +57,8 @@ def executive_schedule(exec_json):
 
 def filtered_summary(s):
     s = dict(s)
-    for k in ("cpu", "report_dir", "scenario_file", "latency"):
+    # "place": where and when the visual systems put the scenario, not what it simulates.
+    for k in ("cpu", "report_dir", "scenario_file", "latency", "place"):
         s.pop(k, None)
     s["executive"] = executive_schedule(s["executive"])
     return json.dumps(s, sort_keys=True, separators=(",", ":"))

@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
-"""tools/visual/fgfs-hsim --dry-run: the FlightGear command a rig file gives (origin, ports, rate
-from its [visual] section, the multiplayer model detail range raised), command-line options
-winning over the file, and the defaults without one. FlightGear itself is not needed."""
+"""tools/visual/fgfs-hsim --dry-run: the FlightGear command a rig file and a scenario give (ports
+and rate from the rig's [visual] section; place and time of day from the rig's origin and utc where
+it gives them, else from the scenario's [place]; the multiplayer model detail range raised; the
+echo stream on request), command-line options winning over the files, and the defaults without
+them. FlightGear itself is not needed."""
 import os
 import shlex
 import subprocess
@@ -50,18 +52,35 @@ every_frames = 2
 protocol = "flightgear-ship"
 port = 5011
 """)
-    cmd = dry("--rig", rig)
-    # 12 ticks of 2.6 ms: 32 frames per second; one in 2 of them to FlightGear.
+    scenario = os.path.join(tmp, "scenario.toml")
+    with open(scenario, "w") as f:
+        f.write('[scenario]\nname = "x"\n[place]\nlatitude_deg = -33.9\nlongitude_deg = 18.4\n'
+                'utc = 2026-12-21T19:30:00+02:00\n')
+    cmd = dry("--rig", rig, "--scenario", scenario)
+    # 12 ticks of 2.6 ms: 32 frames per second; one in 2 of them to FlightGear. The rig's origin
+    # replaces the scenario's place; the scenario's time (17:30 UTC) stays.
     expect(cmd, ["--fdm=null", "--native-fdm=socket,in,16,,5511,udp", "--multiplay=in,16,127.0.0.1,5011",
                  "--multiplay=out,1,127.0.0.1,5013", "--lat=43.1", "--lon=5.9",
-                 "--prop:/sim/rendering/static-lod/aimp-detailed=20000"], "from the rig file")
-    cmd = dry("--rig", rig, "--lat", "50.0", "--rate-hz", "60", "--", "--timeofday=dusk")
-    expect(cmd, ["--lat=50.0", "--lon=5.9", "--native-fdm=socket,in,60,,5511,udp", "--timeofday=dusk"],
-           "the command line over the rig file")
+                 "--start-date-gmt=2026:12:21:17:30:00",
+                 "--prop:/sim/rendering/static-lod/aimp-detailed=20000"], "from the rig file and the scenario")
+    if any(c.startswith("--native-fdm=socket,out") for c in cmd):
+        fail("an echo stream nobody asked for")
+    cmd = dry("--rig", rig, "--lat", "50.0", "--rate-hz", "60", "--utc", "2026-03-20T06:30:00Z",
+              "--echo-port", "5502", "--", "--enable-fullscreen")
+    expect(cmd, ["--lat=50.0", "--lon=5.9", "--native-fdm=socket,in,60,,5511,udp", "--enable-fullscreen",
+                 "--start-date-gmt=2026:03:20:06:30:00", "--native-fdm=socket,out,60,127.0.0.1,5502,udp"],
+           "the command line over the files")
+    # A rig without an origin: the scenario's place.
+    with open(rig, "w") as f:
+        f.write('[visual]\nutc = 2026-06-21T04:00:00Z\n[[visual.destination]]\nprotocol = "flightgear-fdm"\n')
+    expect(dry("--rig", rig, "--scenario", scenario), ["--lat=-33.9", "--lon=18.4", "--start-date-gmt=2026:06:21:04:00:00"],
+           "the scenario's place, the rig's time")
     # A rig with [visual] but default ports.
     with open(rig, "w") as f:
         f.write('[visual]\n[[visual.destination]]\nprotocol = "flightgear-fdm"\n[[visual.destination]]\nprotocol = "flightgear-ship"\n')
     expect(dry("--rig", rig), ["--native-fdm=socket,in,64,,5500,udp", "--multiplay=in,64,127.0.0.1,5000"],
            "the protocols' default ports")
-expect(dry(), ["--native-fdm=socket,in,64,,5500,udp", "--lat=0.0", "--lon=0.0"], "without a rig file")
+# Without files: the default scenario's place and time (config/scenarios/port-quarter-12kt.toml).
+expect(dry(), ["--native-fdm=socket,in,64,,5500,udp", "--lat=43.95", "--lon=9.8", "--start-date-gmt=2026:06:21:08:00:00"],
+       "without a rig file")
 print("ok: fgfs-hsim gives the expected commands")

@@ -1,10 +1,12 @@
 #!/usr/bin/env python3
 """hsim run takes the rig file's [visual] section: a mission started with a rig file whose
 [visual] section names a FlightGear FDM destination (one frame in 2) and a FlightGear ship
-destination (with its divisor, origin and callsign; the ship model left to its default) sends
-both streams there, at those rates, placed at that origin; the helicopter's and the ship's poses decoded from the wire
-equal the run's history.csv at the same sim time; and a bad [visual] key is refused with
-file:line: key. Both streams are decoded from the documented layouts (FlightGear
+destination (with its divisor, origin, time of day and callsign; the ship model left to its
+default) sends both streams there, at those rates, placed at that origin; the helicopter's and the
+ship's poses decoded from the wire equal the run's history.csv at the same sim time, the FDM
+packets carry the UTC (cur_time) and the frame tag FlightGear echoes (tit[0]); a rig without an
+origin puts the world at the scenario's [place] (here moved with --set), with its time in
+hsim-visual's utc_s; and a bad [visual] key is refused with file:line: key. Both streams are decoded from the documented layouts (FlightGear
 src/Network/net_fdm.hxx and src/MultiPlayer/mpmessages.hxx) with struct, independently of hsim.
 
 Usage: check_run_rig_visual.py HSIM"""
@@ -22,6 +24,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
 hsim = sys.argv[1]
 LAT0, LON0 = 43.10, 5.90  # off Toulon
+UTC0 = 1782028800  # 2026-06-21T08:00:00Z, written 2026-06-21T10:00:00+02:00 in the rig
 DIVISOR = 12
 DEFAULT_MODEL = "Models/Maritime/Military/OliverPerryFFG.xml"
 
@@ -116,6 +119,7 @@ visual = f"""
 divisor = {DIVISOR}
 origin_latitude_deg = {LAT0}
 origin_longitude_deg = {LON0}
+utc = 2026-06-21T10:00:00+02:00
 
 [[visual.destination]]
 protocol = "flightgear-fdm"
@@ -145,6 +149,36 @@ with tempfile.TemporaryDirectory() as tmp:
     if not visual_task or visual_task[0]["divisor"] != DIVISOR:
         fail(f"the visual task does not run at [visual] divisor {DIVISOR}: {visual_task}")
     fdm, mp = drain(fdm_rx), drain(mp_rx)
+    if summary.get("place", {}).get("utc_at_start") != "2026-06-21T08:00:00Z" or \
+            abs(summary["place"]["latitude_deg"] - LAT0) > 1e-12:
+        fail(f"summary.json place {summary.get('place')}: expected the rig's origin and utc")
+
+    # Without an origin in the rig: the scenario's [place], here moved with --set, and its time
+    # in hsim-visual (version 2: utc_s at offset 680).
+    hv_rx = receiver()
+    place_rig = os.path.join(tmp, "place.toml")
+    with open(place_rig, "w") as f:
+        f.write(default_rig + f'\n[visual]\n[[visual.destination]]\nprotocol = "hsim-visual"\nport = {hv_rx.getsockname()[1]}\n')
+    res = subprocess.run([hsim, "run", "--fast", "--json", "--no-plots", "--duration-s", "1", "--rig", place_rig,
+                          "--set", "place.latitude_deg=-33.9", "--set", "place.longitude_deg=18.4",
+                          "--set", "place.utc=2026-12-21T17:30:00Z", "--report", os.path.join(tmp, "place")],
+                         capture_output=True, text=True, timeout=120, cwd=ROOT)
+    if res.returncode != 0:
+        fail(f"hsim run --set place.*: exit {res.returncode}: {res.stderr}")
+    hv = drain(hv_rx)
+    if not hv:
+        fail("no hsim-visual frame from the run with the scenario's place")
+    for pkt in hv:
+        magic, version, length = struct.unpack_from("<4sHH", pkt, 0)
+        if (magic, version, length, len(pkt)) != (b"HSVF", 2, 688, 688):
+            fail(f"hsim-visual header {magic} v{version} length {length} ({len(pkt)} bytes)")
+        sim_t = struct.unpack_from("<d", pkt, 24)[0]
+        lat, lon = struct.unpack_from("<2d", pkt, 104)
+        utc = struct.unpack_from("<d", pkt, 680)[0]
+        if abs(math.degrees(lat) + 33.9) > 0.05 or abs(math.degrees(lon) - 18.4) > 0.05:
+            fail(f"hsim-visual at {math.degrees(lat):.4f} N {math.degrees(lon):.4f} E, not the scenario's place")
+        if abs(utc - (1797874200.0 + sim_t)) > 1e-6:  # date -u -d 2026-12-21T17:30:00Z +%s
+            fail(f"hsim-visual utc_s {utc} at sim time {sim_t}: expected place.utc + sim time")
 
     # A bad key of [visual] names the file, the line and the key.
     bad = os.path.join(tmp, "bad.toml")
@@ -173,6 +207,14 @@ for k, pkt in enumerate(fdm):
     version, _, lon, lat, alt, agl, phi, theta, psi = struct.unpack_from(">II3d4f", pkt, 0)
     if version != 24:
         fail(f"FDM version {version}")
+    # tit[0] (offset 236): the frame tag, the visual frame's seq (frames 1, 3, 5, ... at every_frames 2);
+    # cur_time (offset 356): the UTC of the frame, whole seconds.
+    tag = struct.unpack_from(">f", pkt, 236)[0]
+    cur_time = struct.unpack_from(">I", pkt, 356)[0]
+    if tag != 2 * k + 1:
+        fail(f"FDM datagram {k}: frame tag {tag}, expected {2 * k + 1}")
+    if cur_time != math.floor(UTC0 + frame_time[2 * k]):
+        fail(f"FDM datagram {k}: cur_time {cur_time} at sim time {frame_time[2 * k]}, expected {UTC0} + that")
     t = round(frame_time[2 * k], 4)
     r = rows.get(t)
     if r is None:
@@ -222,4 +264,5 @@ for pkt in mp:
 if checked < 0.9 * len(mp):
     fail(f"only {checked} of {len(mp)} ship frames had a history row at their time")
 print(f"ok: {len(fdm)} FDM (one frame in 2) and {len(mp)} ship datagrams from the rig file's [visual] section, at divisor {DIVISOR}, "
-      f"placed at {LAT0} N {LON0} E, equal to history.csv")
+      f"placed at {LAT0} N {LON0} E, equal to history.csv, with their UTC and frame tags; "
+      f"{len(hv)} hsim-visual frames at the scenario's place and time")

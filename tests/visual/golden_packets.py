@@ -13,7 +13,8 @@ import math
 import struct
 
 # ---- the golden frame (same literals as GoldenFrame() in the test) ----
-F = dict(seq=42, tick=1234, sim_time_s=12.5, inceptor_seq=777, inceptor_first_tick=1230,
+F = dict(seq=42, tick=1234, sim_time_s=12.5, utc_s=1782028812.5,  # 2026-06-21T08:00:12.5Z
+         inceptor_seq=777, inceptor_first_tick=1230,
          t=(1_000_000_000, 1_000_200_000, 150_000, 1_000_400_000, 1_000_450_000, 1_000_500_000))
 H = dict(lat=0.8726646259971648, lon=-0.08726646259971647, alt=30.5, pos=(100.25, -50.5, -30.5),
          q=(0.7071067811865476, 0.0, 0.0, 0.7071067811865476), roll=0.01, pitch=-0.02, yaw=1.5707963267948966,
@@ -71,10 +72,12 @@ def fgnetfdm():
     b += struct.pack('>3f', *(c * ft for c in h['sf']))
     b += struct.pack('>2f', 0.0, 0.0)
     b += struct.pack('>I4I', 1, 2, 0, 0, 0)
-    b += struct.pack('>4f', rpm, 0, 0, 0) + struct.pack('>32f', *([0.0] * 32))
+    # fuel_flow, fuel_px, egt, cht, mp_osi [4 each]; tit[0] = the frame tag (seq); oil_temp, oil_px
+    b += struct.pack('>4f', rpm, 0, 0, 0) + struct.pack('>20f', *([0.0] * 20))
+    b += struct.pack('>4f', F['seq'] % (1 << 24), 0, 0, 0) + struct.pack('>8f', *([0.0] * 8))
     b += struct.pack('>I4f', 0, 0, 0, 0, 0)
     b += struct.pack('>I3I', 3, 0, 0, 0) + struct.pack('>3f', 1, 1, 1) + struct.pack('>6f', *([0.0] * 6))
-    b += struct.pack('>Iif', 0, 0, 0.0)
+    b += struct.pack('>Iif', int(F['utc_s']), 0, 0.0)  # cur_time: UTC, whole seconds
     b += struct.pack('>10f', h['lon_cyc'], 0, 0, 0, h['lat_cyc'], -h['lat_cyc'], h['ped'], 0, 0, 0)
     assert len(b) == 408, len(b)
     return b
@@ -138,10 +141,10 @@ def dref():
     return b
 
 
-# ---- hsim-visual v1, little endian (docs/hsim-visual.md) ----
+# ---- hsim-visual v2, little endian (docs/hsim-visual.md) ----
 def hsim_visual():
     h, s = H, S
-    b = b'HSVF' + struct.pack('<HH', 1, 680)
+    b = b'HSVF' + struct.pack('<HH', 2, 688)
     b += struct.pack('<QQdQQ', F['seq'], F['tick'], F['sim_time_s'], F['inceptor_seq'], F['inceptor_first_tick'])
     b += struct.pack('<6q', *F['t'])
     b += struct.pack('<II', 1 if h['wow'] else 0, h['blades'])
@@ -156,7 +159,8 @@ def hsim_visual():
     b += struct.pack('<9d', U['airspeed'], U['radar'], U['vs'], U['torque'], U['deck_roll'], U['deck_pitch'],
                      U['remaining'], U['dist'], U['bearing'])
     b += struct.pack('<II', U['cue'], 0)
-    assert len(b) == 680, len(b)
+    b += struct.pack('<d', F['utc_s'])
+    assert len(b) == 688, len(b)
     return b
 
 

@@ -4,7 +4,7 @@
 //   FGNetFDM v24: FlightGear src/Network/net_fdm.hxx
 //   FlightGear multiplayer position: FlightGear src/MultiPlayer/mpmessages.hxx
 //   VEHX, DREF: "Exchanging Data with X-Plane" (Laminar Research)
-//   hsim-visual v1: docs/hsim-visual.md
+//   hsim-visual v2: docs/hsim-visual.md
 #include <gtest/gtest.h>
 
 #include <array>
@@ -26,10 +26,10 @@ constexpr const char* kFgNetFdmHex =
     "bf24bc7dbfa9b4653dcc0050bd4d9be43c9fc49041a3486f409d7af642033bcd40d1f948c09d7af640d1f948c2033bcd"
     "c09d7af63fd1f948bf51f948c200b23a000000000000000000000001000000020000000000000000000000004351e4bf"
     "000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000"
-    "000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000"
+    "000000000000000000000000000000000000000000000000000000000000000000000000000000000000000042280000"
     "000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000"
     "00000000000000000000000000000000000000030000000000000000000000003f8000003f8000003f80000000000000"
-    "00000000000000000000000000000000000000000000000000000000000000003dcccccd000000000000000000000000"
+    "00000000000000000000000000000000000000006a379a0c00000000000000003dcccccd000000000000000000000000"
     "be4ccccd3e4ccccd3d4ccccd000000000000000000000000"
     ;
 constexpr const char* kFgMpShipHex =
@@ -56,7 +56,7 @@ constexpr const char* kDrefHex =
     "2020202020202020202020202020202020202020202020202020202020"
     ;
 constexpr const char* kHsimVisualHex =
-    "485356460100a8022a00000000000000d20400000000000000000000000029400903000000000000ce04000000000000"
+    "485356460200b0022a00000000000000d20400000000000000000000000029400903000000000000ce04000000000000"
     "00ca9a3b0000000040d79d3b00000000f04902000000000080e4a03b00000000d0a7a13b00000000206ba23b00000000"
     "0000000005000000a915a15ddeeceb3f8744e74a1857b6bf0000000000803e40000000000010594000000000004049c0"
     "0000000000803ec0cd3b7f669ea0e63f00000000000000000000000000000000cd3b7f669ea0e63f7b14ae47e17a843f"
@@ -70,7 +70,7 @@ constexpr const char* kHsimVisualHex =
     "7b14ae47e17a843f7b14ae47e17a743f000000000000000000000000001073400000000000a0694000000000000020c0"
     "cdcccccccccc104033333333333311409a9999999999c93f00000000000025400000000000803640000000000000f83f"
     "d7a3703d0ad7e33fb81e85eb51b89e3f7b14ae47e17a843f00000000000012400000000000c06940000000000000f03f"
-    "0300000000000000"
+    "030000000000000000002083e68dda41"
     ;
 
 
@@ -90,6 +90,7 @@ VisualFrame GoldenFrame() {
   f.seq = 42;
   f.tick = 1234;
   f.sim_time_s = 12.5;
+  f.utc_s = 1782028812.5;  // 2026-06-21T08:00:12.5Z
   f.inceptor_seq = 777;
   f.inceptor_first_tick = 1230;
   f.t = {1'000'000'000, 1'000'200'000, 150'000, 1'000'400'000, 1'000'450'000, 1'000'500'000};
@@ -151,7 +152,7 @@ TEST(VisualCodec, SizesMatchTheDocumentedLayouts) {
   // X-Plane: 5 + 4 + 3 x 8 + 3 x 4 = 45; 5 + 4 + 500 = 509.
   static_assert(kXPlaneVehxBytes == 45);
   static_assert(kXPlaneDrefBytes == 509);
-  static_assert(kHsimVisualBytes == 680);
+  static_assert(kHsimVisualBytes == 688);
   static_assert(kMaxVisualDatagramBytes >= kHsimVisualBytes && kMaxVisualDatagramBytes >= kXPlaneDrefBytes);
 }
 
@@ -168,6 +169,9 @@ TEST(VisualCodec, FgNetFdmGolden) {
   EXPECT_EQ(pose.altitude_m, 30.5);
   EXPECT_EQ(pose.psi_rad, static_cast<float>(1.5707963267948966));
   EXPECT_EQ(pose.agl_m, 22.5f);
+  EXPECT_EQ(pose.tag, 42u);                 // the frame's seq, which FlightGear echoes
+  EXPECT_EQ(pose.cur_time, 1782028812u);    // 2026-06-21T08:00:12Z
+  static_assert(fg_frame_tag(42) == 42u && fg_frame_tag((1ull << 24) + 5) == 5u);
   auto v25 = b;
   v25[3] = std::byte{25};  // another version: rejected, as FlightGear's native_fdm.cxx does
   EXPECT_FALSE(decode_fgnetfdm_pose(v25, pose));
@@ -204,7 +208,7 @@ TEST(VisualCodec, DrefGoldenAndValueRewrite) {
 
 TEST(VisualCodec, HsimVisualGolden) {
   std::array<std::byte, kHsimVisualBytes> b{};
-  EXPECT_EQ(encode_hsim_visual(GoldenFrame(), b), 680u);
+  EXPECT_EQ(encode_hsim_visual(GoldenFrame(), b), 688u);
   EXPECT_EQ(hex(b), kHsimVisualHex);
 }
 
@@ -224,6 +228,7 @@ TEST(VisualCodec, HsimVisualRoundTripsEveryField) {
   EXPECT_EQ(out.heli.blade_flap_rad[4], 0.05);
   EXPECT_EQ(out.ship.spot_velocity_ned_mps[1], 4.3);
   EXPECT_EQ(out.hud.landing_cue, LandingCue::kGo);
+  EXPECT_EQ(out.utc_s, 1782028812.5);  // version 2
   // The send time the link patches in lands in the decoded frame.
   set_hsim_visual_send_time(b, 123'456'789);
   ASSERT_EQ(decode_hsim_visual(b, out), HsimDecodeStatus::kOk);
@@ -236,9 +241,12 @@ TEST(VisualCodec, HsimVisualRejectsForeignDatagrams) {
   VisualFrame out;
   EXPECT_EQ(decode_hsim_visual(std::span<const std::byte>(b).first(7), out), HsimDecodeStatus::kTooShort);
   EXPECT_EQ(decode_hsim_visual(std::span<const std::byte>(b).first(600), out), HsimDecodeStatus::kBadLength);
-  auto v2 = b;
-  v2[4] = std::byte{2};
-  EXPECT_EQ(decode_hsim_visual(v2, out), HsimDecodeStatus::kBadVersion);
+  auto v1 = b;  // version 1 (680 bytes, no UTC) is not decoded as version 2
+  v1[4] = std::byte{1};
+  EXPECT_EQ(decode_hsim_visual(v1, out), HsimDecodeStatus::kBadVersion);
+  auto v3 = b;
+  v3[4] = std::byte{3};
+  EXPECT_EQ(decode_hsim_visual(v3, out), HsimDecodeStatus::kBadVersion);
   auto fg = b;
   fg[0] = std::byte{0};
   EXPECT_EQ(decode_hsim_visual(fg, out), HsimDecodeStatus::kBadMagic);
@@ -257,7 +265,11 @@ TEST(VisualCodec, HsimVisualDecoderSurvivesArbitraryBytes) {
       c = static_cast<std::byte>(x);
     }
     if (round % 2 == 0) {  // half of them with a valid header, so the body is decoded too
-      std::memcpy(b.data(), "HSVF\x01\x00\xa8\x02", 8);
+      std::memcpy(b.data(), "HSVF", 4);
+      b[4] = std::byte{kHsimVisualVersion & 0xff};
+      b[5] = std::byte{kHsimVisualVersion >> 8};
+      b[6] = std::byte{kHsimVisualBytes & 0xff};
+      b[7] = std::byte{kHsimVisualBytes >> 8};
     }
     std::size_t n = static_cast<std::size_t>(x % b.size());
     if (n == kHsimVisualBytes) --n;  // only the rounds below carry the right length
@@ -348,7 +360,9 @@ TEST(VisualGeodesy, CompleteFrameFillsDerivedFields) {
   f.heli.position_ned_m = {0.0, 0.0, -20.0};
   f.heli.velocity_ned_mps = {0.0, 0.0, 1.0};  // descending 1 m/s
   f.ship.spot_position_ned_m = {-30.0, 40.0, -8.0};
-  complete_visual_frame(f, {0.5, 0.1, 0.0});
+  f.sim_time_s = 12.5;
+  complete_visual_frame(f, {0.5, 0.1, 0.0, 1782028800.0});
+  EXPECT_DOUBLE_EQ(f.utc_s, 1782028812.5);  // place.utc + sim time
   EXPECT_DOUBLE_EQ(f.heli.latitude_rad, 0.5);
   EXPECT_DOUBLE_EQ(f.heli.altitude_m, 20.0);
   EXPECT_DOUBLE_EQ(f.hud.vertical_speed_mps, -1.0);

@@ -45,7 +45,8 @@ TEST(VisualConfig, ReadsTheDocumentedExample) {
   EXPECT_EQ(c.destinations[1].port, 5500);
   EXPECT_EQ(c.destinations[3].port, 49000);  // X-Plane's receive port by default
   EXPECT_EQ(c.destinations[3].host, "192.168.1.20");
-  EXPECT_DOUBLE_EQ(c.origin_latitude_deg, 50.08);
+  EXPECT_DOUBLE_EQ(c.origin_latitude_deg.value_or(0.0), 50.08);
+  EXPECT_DOUBLE_EQ(c.utc_s.value_or(0.0), 1773988200.0);  // 2026-03-20T06:30:00Z
   EXPECT_EQ(c.fg_ship_callsign, "FREMM");
   EXPECT_EQ(c.xplane_ship_index, 1);
 }
@@ -71,6 +72,30 @@ TEST(VisualConfig, ErrorsNameTheFileLineAndKey) {
             std::string::npos);
   EXPECT_NE(error_of("[visual]\nport = 5600\n").find("visual.port"), std::string::npos);  // unknown key
   EXPECT_NE(error_of("[visual]\n[visual.flightgear]\nship_callsign = \"TOOLONGCS\"\n").find("1..7"), std::string::npos);
+}
+
+TEST(VisualConfig, PlaceAndTimeComeFromTheScenarioUnlessTheRigGivesThem) {
+  const Document none = Document::from_string("[visual]\n", "rig.toml");
+  const auto c = read_visual(none.root().section("visual"));
+  EXPECT_FALSE(c.origin_latitude_deg.has_value());
+  EXPECT_FALSE(c.origin_longitude_deg.has_value());
+  EXPECT_FALSE(c.utc_s.has_value());
+  // Offsets other than Z are UTC plus the offset.
+  const Document site = Document::from_string(
+      "[visual]\norigin_latitude_deg = 43.1\norigin_longitude_deg = 5.9\nutc = 2026-06-21T10:00:00+02:00\n", "rig.toml");
+  const auto s = read_visual(site.root().section("visual"));
+  site.finish();
+  EXPECT_DOUBLE_EQ(*s.origin_latitude_deg, 43.1);
+  EXPECT_DOUBLE_EQ(*s.utc_s, 1782028800.0);  // 2026-06-21T08:00:00Z
+  // Half an origin, a time of day without a date or offset: file:line: key: reason.
+  EXPECT_NE(error_of("[visual]\norigin_latitude_deg = 43.1\n")
+                .find("rig.toml:2: visual.origin_latitude_deg: give origin_latitude_deg and origin_longitude_deg together"),
+            std::string::npos)
+      << error_of("[visual]\norigin_latitude_deg = 43.1\n");
+  EXPECT_NE(error_of("[visual]\nutc = 2026-06-21T08:00:00\n").find("rig.toml:2: visual.utc: must be a TOML date-time with a UTC offset"),
+            std::string::npos)
+      << error_of("[visual]\nutc = 2026-06-21T08:00:00\n");
+  EXPECT_NE(error_of("[visual]\nutc = \"08:00\"\n").find("(got a string)"), std::string::npos);
 }
 
 TEST(VisualConfig, TheShipGoesToFlightGearWithAnInstalledModelByDefault) {

@@ -6,8 +6,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstring>
 #include <filesystem>
+#include <map>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "hal/visual_codec.hpp"
 #include "hal/visual_link.hpp"
@@ -124,6 +128,34 @@ TEST(VisualLink, EveryFramesSendsOneFrameInN) {
   EXPECT_EQ(link.frames(), 7u);
 }
 
+TEST(VisualLink, XPlaneKeepsTheScenariosClock) {
+  // With the overrides (every override period), X-Plane's clock is set from the
+  // frame's UTC: off the PC's clock, day of the year, seconds since midnight.
+  UdpReceiver xp;
+  VisualLinkConfig c = one(VisualProtocol::kXPlane, xp.port());
+  c.xplane_ship_index = -1;
+  c.xplane_override_period_frames = 64;
+  VisualLink link(c);
+  VisualFrame f = frame_n(0);
+  f.utc_s = 1782028812.5;  // 2026-06-21T08:00:12.5Z: day 171 of the year (1 January = 0), 28812.5 s
+  link.send(f);
+  link.send(frame_n(1));   // not an override frame: no clock
+  std::map<std::string, std::vector<float>> drefs;
+  for (auto d = xp.receive(); !d.empty(); d = xp.receive(100)) {
+    if (d.size() != kXPlaneDrefBytes) continue;
+    float v = 0.0f;
+    std::memcpy(&v, d.data() + 5, 4);  // little endian on this machine, as on the wire
+    drefs[std::string(reinterpret_cast<const char*>(d.data()) + 9)].push_back(v);
+  }
+  ASSERT_EQ(drefs["sim/time/use_system_time"].size(), 1u);
+  EXPECT_EQ(drefs["sim/time/use_system_time"][0], 0.0f);
+  ASSERT_EQ(drefs["sim/time/local_date_days"].size(), 1u);
+  EXPECT_EQ(drefs["sim/time/local_date_days"][0], 171.0f);
+  ASSERT_EQ(drefs["sim/time/zulu_time_sec"].size(), 1u);
+  EXPECT_EQ(drefs["sim/time/zulu_time_sec"][0], 28812.5f);
+  EXPECT_EQ(drefs["sim/joystick/yoke_pitch_ratio"].size(), 2u);  // the values, every frame
+}
+
 TEST(VisualLink, AbsentReceiverIsCountedNotWaitedFor) {
   VisualLink link(one(VisualProtocol::kHsimVisual, hsim::test::closed_port()));
   constexpr int kFrames = 2000;
@@ -178,7 +210,11 @@ TEST(VisualLink, SendAllocatesNothing) {
   std::uint64_t allocs = 0;
   {
     hsim::rt::alloc_counter::Scope scope;
-    for (std::uint64_t i = 1; i <= 1000; ++i) link.send(frame_n(i));
+    for (std::uint64_t i = 1; i <= 1000; ++i) {
+      VisualFrame f = frame_n(i);
+      f.utc_s = 1782028800.0 + 0.0156 * static_cast<double>(i);  // X-Plane's clock goes out too
+      link.send(f);
+    }
     allocs = scope.allocations();
   }
   EXPECT_EQ(allocs, 0u);

@@ -8,6 +8,8 @@
 
 namespace hsim::config {
 
+inline constexpr double kDefaultUtcS = 946728000.0;  // 2000-01-01T12:00:00Z
+
 struct ScenarioConfig {
   std::string path;  // the scenario file itself
   std::string name;
@@ -33,6 +35,14 @@ struct ScenarioConfig {
   double wind_speed_kt = 0.0;
   double wind_from_deg = 0.0;
 
+  // Place and time, for the visual systems (the physics is flat-world and
+  // timeless): the geodetic point of the world origin (mean sea surface under
+  // the NED origin) and the UTC of sim time 0. Directions above (ship heading,
+  // wind) are true. Default: 0 N 0 E at 2000-01-01T12:00:00Z (sun high).
+  double place_latitude_deg = 0.0;
+  double place_longitude_deg = 0.0;
+  double place_utc_s = kDefaultUtcS;  // seconds since 1970-01-01T00:00:00Z
+
   // Mission.
   std::string approach = "port-quarter";  // "stern" | "port-quarter"
   // Initial aircraft position relative to the landing spot, ship axes (x to
@@ -52,5 +62,8 @@ struct ScenarioConfig {
 // so an override is checked exactly like the file's own value.
 ScenarioConfig load_scenario(const std::string& path, const std::vector<std::string>& overrides = {});
 std::string default_scenario_path();
+
+// "2026-06-21T08:00:00Z" (whole seconds; ".5" and so on when there is a fraction).
+std::string format_utc(double utc_s);
 
 }  // namespace hsim::config

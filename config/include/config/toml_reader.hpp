@@ -57,6 +57,9 @@ class Section {
   bool boolean_or(std::string_view key, bool fallback) const;
   std::string string(std::string_view key) const;
   std::string string_or(std::string_view key, std::string fallback) const;
+  // A TOML offset date-time (2026-06-21T08:00:00Z, 2026-06-21T10:00:00+02:00)
+  // as seconds since 1970-01-01T00:00:00Z (POSIX time: no leap seconds).
+  double utc_or(std::string_view key, double fallback) const;
   std::string choice(std::string_view key, const std::vector<std::string>& allowed, std::string fallback) const;
   std::vector<double> numbers(std::string_view key, std::size_t min_count, std::size_t max_count, Range range = {}) const;
   std::vector<std::string> strings(std::string_view key, std::size_t min_count) const;

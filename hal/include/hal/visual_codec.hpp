@@ -40,11 +40,11 @@ inline constexpr std::size_t kFgMpModelBytes = 96;
 inline constexpr std::size_t kXPlaneVehxBytes = 45;
 inline constexpr std::size_t kXPlaneDrefBytes = 509;
 inline constexpr std::size_t kXPlaneDrefPathBytes = 500;
-inline constexpr std::size_t kHsimVisualBytes = 680;
-inline constexpr std::uint16_t kHsimVisualVersion = 1;
+inline constexpr std::size_t kHsimVisualBytes = 688;
+inline constexpr std::uint16_t kHsimVisualVersion = 2;
 inline constexpr std::array<std::uint8_t, 4> kHsimVisualMagic{'H', 'S', 'V', 'F'};
 inline constexpr std::size_t kHsimVisualSendTimeOffset = 88;  // i64 t_visual_send_ns
-inline constexpr std::size_t kMaxVisualDatagramBytes = 680;  // the largest of the above (hsim-visual)
+inline constexpr std::size_t kMaxVisualDatagramBytes = 688;  // the largest of the above (hsim-visual)
 
 // FGNetFDM v24 for the helicopter (FlightGear's user aircraft, --fdm=null
 // --native-fdm=socket,in,...). Field use:
@@ -56,8 +56,14 @@ inline constexpr std::size_t kMaxVisualDatagramBytes = 680;  // the largest of t
 //   force at the CG in ft/s^2; num_engines 1, eng_state[0] 2 (running), rpm[0]
 //   main rotor rpm; num_wheels 3 with wow = weight_on_wheels, gear_pos 1;
 //   elevator = cyclic_longitudinal, left/right_aileron = +/- cyclic_lateral,
-//   rudder = pedals. cur_time, warp, visibility 0 (FlightGear's receiver does
-//   not read them). Everything else 0.
+//   rudder = pedals; cur_time = the frame's UTC (whole seconds; FlightGear's
+//   receiver does not read it: its clock comes from --start-date-gmt, which
+//   tools/visual/fgfs-hsim sets from the same place.utc), warp and visibility
+//   0; tit[0] (engine 0's turbine inlet temperature, which a turboshaft
+//   helicopter does not show) the frame tag: FlightGear copies it into
+//   /engines/engine[0]/tit and its own --native-fdm=socket,out stream sends
+//   it back, so a probe can tell which frame FlightGear is drawing.
+//   Everything else 0.
 std::size_t encode_fgnetfdm(const VisualFrame& f, std::span<std::byte, kFgNetFdmBytes> out) noexcept;
 
 // Reads back the pose of an FGNetFDM packet the way FlightGear's receiver
@@ -66,7 +72,16 @@ std::size_t encode_fgnetfdm(const VisualFrame& f, std::span<std::byte, kFgNetFdm
 struct FgNetFdmPose {
   double longitude_rad = 0.0, latitude_rad = 0.0, altitude_m = 0.0;
   float agl_m = 0.0f, phi_rad = 0.0f, theta_rad = 0.0f, psi_rad = 0.0f;
+  std::uint32_t tag = 0;       // tit[0]: fg_frame_tag of the frame
+  std::uint32_t cur_time = 0;  // UTC, s
 };
+// The frame tag: the visual frame's seq modulo 2^24 (exact in a float32; at
+// 64 frames per second it wraps after 72 hours).
+inline constexpr std::uint32_t kFgFrameTagModulus = 1u << 24;
+inline constexpr std::size_t kFgNetFdmTagOffset = 236;
+constexpr std::uint32_t fg_frame_tag(std::uint64_t seq) noexcept {
+  return static_cast<std::uint32_t>(seq % kFgFrameTagModulus);
+}
 bool decode_fgnetfdm_pose(std::span<const std::byte> packet, FgNetFdmPose& out) noexcept;
 
 // The ship as a FlightGear multiplayer aircraft (received by

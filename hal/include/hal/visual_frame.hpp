@@ -108,6 +108,7 @@ struct VisualFrame {
   std::uint64_t seq = 0;            // visual frame counter (+1 per frame)
   std::uint64_t tick = 0;           // executive base tick of the dynamics step
   double sim_time_s = 0.0;          // simulated time of the state
+  double utc_s = 0.0;               // its UTC, seconds since 1970-01-01T00:00:00Z (the scenario's place.utc + sim_time_s)
   std::uint64_t inceptor_seq = 0;   // sequence number of the inceptor sample the state was computed from
   std::uint64_t inceptor_first_tick = 0;  // tick at which the dynamics first read that sample
   VisualTimestamps t;

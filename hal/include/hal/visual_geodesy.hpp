@@ -27,10 +27,13 @@
 
 namespace hsim::hal {
 
+// Where and when the simulated world is: the geodetic point of its origin
+// and the UTC of sim time 0 (for the image generators' sun and stars).
 struct VisualOrigin {
   double latitude_rad = 0.0;
   double longitude_rad = 0.0;
   double altitude_m = 0.0;   // height of the world origin (the mean sea surface) above the ellipsoid
+  double utc_at_zero_s = 0.0;  // seconds since 1970-01-01T00:00:00Z at sim time 0
 };
 
 struct Geodetic {
@@ -61,7 +64,8 @@ std::array<double, 3> euler_from_quat(const std::array<double, 4>& q) noexcept;
 std::array<double, 3> quat_rotate(const std::array<double, 4>& q, const std::array<double, 3>& v) noexcept;
 std::array<double, 3> quat_rotate_inverse(const std::array<double, 4>& q, const std::array<double, 3>& v) noexcept;
 
-// Fills the derived fields of a frame from its primary ones: latitude,
+// Fills the derived fields of a frame from its primary ones: the UTC of its
+// sim time; latitude,
 // longitude and altitude of the helicopter and the ship from their NED
 // positions; Euler angles from the quaternions; the HUD's vertical speed,
 // distance and bearing to the landing spot. Everything else is the caller's.

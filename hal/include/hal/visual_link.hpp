@@ -100,6 +100,9 @@ class VisualLink {
   };
   // X-Plane DREF values sent every frame.
   enum DrefSlot : std::size_t { kDrefRotorAngle, kDrefYokePitch, kDrefYokeRoll, kDrefYokeHeading, kDrefCount };
+  // X-Plane's clock, sent with the overrides (every override period) when the
+  // frame has a UTC: the scenario's time of day instead of the PC's.
+  enum ClockSlot : std::size_t { kClockUseSystemTime, kClockDateDays, kClockZuluSec, kClockCount };
   struct Destination {
     VisualDestination where;
     int fd = -1;
@@ -109,6 +112,7 @@ class VisualLink {
     Packet ship;  // VEHX (ship), xplane only
     std::array<Packet, kDrefCount> drefs{};
     std::array<Packet, 2> overrides{};  // override_planepath[0], prop_disc/override[0]
+    std::array<Packet, kClockCount> clock{};  // use_system_time, local_date_days, zulu_time_sec
   };
 
   void open_sockets();
