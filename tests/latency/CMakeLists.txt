@@ -12,6 +12,10 @@ add_test(NAME latency.stick_to_display_runs
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_stick_to_display.py
           ${CMAKE_SOURCE_DIR}/tools/latency/stick-to-display $<TARGET_FILE:hsim>)
 set_tests_properties(latency.stick_to_display_runs PROPERTIES LABELS integration TIMEOUT 240 RUN_SERIAL TRUE)
+add_test(NAME latency.flightgear_echo
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_flightgear_echo.py
+          ${CMAKE_SOURCE_DIR}/tools/latency/stick-to-display $<TARGET_FILE:hsim>)
+set_tests_properties(latency.flightgear_echo PROPERTIES LABELS integration TIMEOUT 240 RUN_SERIAL TRUE)
 add_test(NAME latency.inceptor_events_reported
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_inceptor_events.py $<TARGET_FILE:hsim>)
 set_tests_properties(latency.inceptor_events_reported PROPERTIES LABELS integration TIMEOUT 180 RUN_SERIAL TRUE)
