@@ -69,6 +69,7 @@ void add_rig_sections(nlohmann::json& j, const tasks::Simulation& sim) {
                    {"steps", r.steps},
                    {"frames_sent", r.frames_sent},
                    {"send_errors", r.send_errors},
+                   {"rejected_datagrams", r.rejected_datagrams},
                    {"steps_without_fresh_state", r.stale_steps},
                    {"watchdog_parks", r.watchdog_parks},
                    {"limited_steps", r.limited_steps},
@@ -85,6 +86,7 @@ void add_rig_sections(nlohmann::json& j, const tasks::Simulation& sim) {
                     {"commands_sent", r.commands_sent},
                     {"send_errors", r.send_errors},
                     {"reports", r.reports},
+                    {"rejected_datagrams", r.rejected_datagrams},
                     {"link_fresh", r.link_fresh},
                     {"loader_status", r.loader_status},
                     {"stale_transitions", r.stale_transitions},
@@ -359,16 +361,18 @@ void print_run_summary(std::ostream& os, const nlohmann::json& s, const rt::Exec
   if (s.contains("plot_errors")) os << "plot errors: " << s["plot_errors"].get<std::string>() << "\n";
   if (s.contains("motion")) {
     const auto& mo = s["motion"];
-    os << fmt::format("motion platform: {} (last park: {}), {} frames sent, {} send errors, {} watchdog parks, {:.1f} s engaged\n",
+    os << fmt::format("motion platform: {} (last park: {}), {} frames sent, {} send errors, {} watchdog parks, {:.1f} s engaged, "
+                      "{} datagrams rejected\n",
                       mo["state"].get<std::string>(), mo["park_reason"].get<std::string>(), mo["frames_sent"].get<std::uint64_t>(),
                       mo["send_errors"].get<std::uint64_t>(), mo["watchdog_parks"].get<std::uint64_t>(),
-                      mo["engaged_s"].get<double>());
+                      mo["engaged_s"].get<double>(), mo["rejected_datagrams"].get<std::uint64_t>());
   }
   if (s.contains("loading")) {
     const auto& lo = s["loading"];
-    os << fmt::format("control loader: {} commands, {} reports, link {}, {} stale transitions\n",
+    os << fmt::format("control loader: {} commands, {} reports, link {}, {} stale transitions, {} datagrams rejected\n",
                       lo["commands_sent"].get<std::uint64_t>(), lo["reports"].get<std::uint64_t>(),
-                      lo["link_fresh"].get<bool>() ? "fresh" : "lost", lo["stale_transitions"].get<std::uint64_t>());
+                      lo["link_fresh"].get<bool>() ? "fresh" : "lost", lo["stale_transitions"].get<std::uint64_t>(),
+                      lo["rejected_datagrams"].get<std::uint64_t>());
   }
 }
 

@@ -1,11 +1,27 @@
 #include "config/motion_config.hpp"
 
+#include <arpa/inet.h>
+
 #include <cmath>
 
 #include "common/units.hpp"
+#include "hal/udp_peer_rule.hpp"
 #include "motion/stewart.hpp"
 
 namespace hsim::config {
+
+namespace {
+// The rig links' rule (hal/udp_peer_rule.hpp), checked when the file is read:
+// numeric addresses, and a bind address that can reach the peer.
+void check_link_addresses(const Section& s, const std::string& host, const std::string& bind_address) {
+  in_addr a{};
+  if (inet_pton(AF_INET, host.c_str(), &a) != 1) s.fail("host", "must be a numeric IPv4 address (got \"" + host + "\")");
+  if (bind_address == "0.0.0.0") return;
+  if (std::string e = hal::bind_reaches_peer(bind_address, host); !e.empty()) {
+    s.fail(s.has("bind_address") ? "bind_address" : "host", e);
+  }
+}
+}  // namespace
 
 namespace {
 using units::deg_to_rad;
@@ -107,6 +123,8 @@ MotionConfig read_motion(const Section& m) {
     out.kind = o->choice("kind", {"hsmo", "frame"}, out.kind);
     out.host = o->string_or("host", out.host);
     out.port = static_cast<std::uint16_t>(o->integer_or("port", out.port, 1, 65535));
+    out.bind_address = o->string_or("bind_address", out.bind_address);
+    check_link_addresses(*o, out.host, out.bind_address);
     out.rate_hz = o->number_or("rate_hz", out.rate_hz, Range::closed(60.0, 1000.0));  // the sender caps it at the task rate
     out.frame_format = o->string_or("frame_format", out.frame_format);
     if (out.kind == "frame" && out.frame_format.empty()) o->fail("frame_format", "required when kind = \"frame\"");
@@ -154,6 +172,8 @@ LoadingConfig read_loading(const Section& l) {
     LoaderLinkConfig& link = c.link;
     link.host = k->string_or("host", link.host);
     link.port = static_cast<std::uint16_t>(k->integer_or("port", link.port, 1, 65535));
+    link.bind_address = k->string_or("bind_address", link.bind_address);
+    check_link_addresses(*k, link.host, link.bind_address);
     link.rate_hz = k->number_or("rate_hz", link.rate_hz, Range::closed(50.0, 400.0));
     link.timeout_s = 1e-3 * k->number_or("timeout_ms", 1e3 * link.timeout_s, Range::closed(5.0, 5000.0));
     link.loss_policy = k->choice("loss_policy", {"hold-then-passive", "passive"}, link.loss_policy);

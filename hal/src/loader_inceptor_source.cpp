@@ -17,9 +17,9 @@ LoaderInceptorSource::LoaderInceptorSource(const std::array<LoaderTravel, kLoade
                                            std::int64_t timeout_ns) noexcept
     : travel_(travel), link_(timeout_ns) {}
 
-std::string LoaderInceptorSource::open(const std::string& host, std::uint16_t port) {
+std::string LoaderInceptorSource::open(const std::string& host, std::uint16_t port, const std::string& bind_address) {
   where_ = fmt::format("{}:{}", host, port);
-  return link_.open(host, port);
+  return link_.open(host, port, bind_address);
 }
 
 double LoaderInceptorSource::to_normalised(std::size_t axis, double position_m) const noexcept {

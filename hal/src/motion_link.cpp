@@ -17,11 +17,14 @@ std::string MotionSender::open(const MotionSenderConfig& c) {
   } else {
     frame_size_ = MotionDatagram::kSize;
   }
-  if (std::string e = sock_.open("", 0); !e.empty()) return e;
+  if (std::string e = sock_.open(c.bind_address, 0); !e.empty()) return e;
   return sock_.connect_to(c.host, c.port);
 }
 
 bool MotionSender::step(const MotionSample& s, std::int64_t now_ns) noexcept {
+  // Nothing is read from the platform; what arrives is drained so that the
+  // socket never holds it, and counted (from elsewhere: rejected()).
+  for (std::array<std::uint8_t, 64> scratch{}; sock_.receive(scratch) > 0;) ++ignored_;
   // Decimation: an output rate at or above the task rate sends every step.
   phase_ += std::min(1.0, c_.rate_hz / c_.task_rate_hz);
   if (phase_ < 1.0 - 1e-9) return false;
@@ -54,8 +57,8 @@ bool MotionSender::step(const MotionSample& s, std::int64_t now_ns) noexcept {
   return false;
 }
 
-std::string LoaderHostLink::open(const std::string& host, std::uint16_t port) {
-  if (std::string e = sock_.open("", 0); !e.empty()) return e;
+std::string LoaderHostLink::open(const std::string& host, std::uint16_t port, const std::string& bind_address) {
+  if (std::string e = sock_.open(bind_address, 0); !e.empty()) return e;
   return sock_.connect_to(host, port);
 }
 

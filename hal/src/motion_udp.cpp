@@ -15,11 +15,7 @@ bool resolve(const std::string& host, std::uint16_t port, sockaddr_in& a) {
   std::memset(&a, 0, sizeof a);
   a.sin_family = AF_INET;
   a.sin_port = htons(port);
-  if (host.empty()) {
-    a.sin_addr.s_addr = htonl(INADDR_ANY);
-    return true;
-  }
-  const std::string h = host == "localhost" ? "127.0.0.1" : host;
+  const std::string h = host.empty() || host == "localhost" ? "127.0.0.1" : host;
   return inet_pton(AF_INET, h.c_str(), &a.sin_addr) == 1;
 }
 }  // namespace
@@ -36,6 +32,7 @@ std::string UdpEndpoint::open(const std::string& bind_host, std::uint16_t bind_p
   fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
   if (fd_ < 0) return std::string("socket: ") + std::strerror(errno);
   sockaddr_in a{};
+  bound_host_ = bind_host.empty() ? "127.0.0.1" : bind_host;
   if (!resolve(bind_host, bind_port, a)) return "bad bind address '" + bind_host + "' (IPv4 dotted quad expected)";
   if (::bind(fd_, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0) {
     const std::string e = std::string("bind ") + bind_host + ":" + std::to_string(bind_port) + ": " + std::strerror(errno);
@@ -47,7 +44,13 @@ std::string UdpEndpoint::open(const std::string& bind_host, std::uint16_t bind_p
 
 std::string UdpEndpoint::connect_to(const std::string& host, std::uint16_t port) {
   if (!resolve(host, port, dest_)) return "bad destination address '" + host + "'";
+  const std::string peer = host == "localhost" ? "127.0.0.1" : host;
+  if (bound_host_ != "0.0.0.0") {
+    if (std::string e = bind_reaches_peer(bound_host_, peer); !e.empty()) return e;
+  }
   has_dest_ = true;
+  filter_ = PeerFilter{};
+  filter_.allow({dest_.sin_addr.s_addr, port});
   return {};
 }
 
@@ -61,10 +64,14 @@ bool UdpEndpoint::send_to(std::span<const std::uint8_t> data, const sockaddr_in&
 long UdpEndpoint::receive(std::span<std::uint8_t> buf, sockaddr_in* from) noexcept {
   sockaddr_in src{};
   socklen_t len = sizeof src;
-  const ssize_t n = ::recvfrom(fd_, buf.data(), buf.size(), MSG_DONTWAIT, reinterpret_cast<sockaddr*>(&src), &len);
-  if (n < 0) return (errno == EAGAIN || errno == EWOULDBLOCK) ? 0 : -1;
-  if (from != nullptr) *from = src;
-  return static_cast<long>(n);
+  for (;;) {
+    len = sizeof src;
+    const ssize_t n = ::recvfrom(fd_, buf.data(), buf.size(), MSG_DONTWAIT, reinterpret_cast<sockaddr*>(&src), &len);
+    if (n < 0) return (errno == EAGAIN || errno == EWOULDBLOCK) ? 0 : -1;
+    if (!filter_.accept(src)) continue;  // not the peer: counted, dropped before decoding
+    if (from != nullptr) *from = src;
+    return static_cast<long>(n);
+  }
 }
 
 std::uint16_t UdpEndpoint::local_port() const noexcept {

@@ -47,7 +47,8 @@ UdpInceptorSource::UdpInceptorSource(const DeviceSpec& spec) : spec_(spec) {
   for (const std::string& p : spec.peers) {
     UdpPeer peer;
     if (!parse_udp_peer(p, peer)) throw std::runtime_error(fmt::format("udp device {}: bad peer '{}'", spec.name, p));
-    peers_.push_back(peer);
+    if (!peers_.allow(peer))
+      throw std::runtime_error(fmt::format("udp device {}: more than {} peers", spec.name, PeerFilter::kMaxPeers));
   }
   open_socket();
 }
@@ -89,14 +90,6 @@ bool UdpInceptorSource::reopen() {
   return true;
 }
 
-bool UdpInceptorSource::peer_allowed(const sockaddr_in& from) const noexcept {
-  if (peers_.empty()) return (ntohl(from.sin_addr.s_addr) >> 24) == 127;  // loopback only
-  for (const UdpPeer& p : peers_) {
-    if (p.address == from.sin_addr.s_addr && (p.port == 0 || p.port == ntohs(from.sin_port))) return true;
-  }
-  return false;
-}
-
 PollStatus UdpInceptorSource::poll(SourceOutput& out, rt::Nanos now) noexcept {
   if (fd_ < 0) return PollStatus::kDisconnected;
   const rt::Nanos offset = realtime_minus_monotonic_ns();
@@ -121,7 +114,7 @@ PollStatus UdpInceptorSource::poll(SourceOutput& out, rt::Nanos now) noexcept {
     }
     const rt::Nanos t_read = rt::monotonic_now();
     ++counters_.frames;
-    if (!peer_allowed(from)) {
+    if (!peers_.accept(from)) {
       ++counters_.rejected_peer;
       out.flags |= kStatusRejecting;
       continue;
@@ -182,8 +175,8 @@ PollStatus UdpInceptorSource::poll(SourceOutput& out, rt::Nanos now) noexcept {
 
 std::string UdpInceptorSource::describe() const {
   if (fd_ < 0) return fmt::format("udp {}:{} not bound: {}", spec_.bind_address, spec_.port, error_);
-  return fmt::format("udp {}:{} ({} peers{})", spec_.bind_address, bound_port_, peers_.size(),
-                     peers_.empty() ? ", loopback only" : "");
+  return fmt::format("udp {}:{} ({} peers{})", spec_.bind_address, bound_port_, peers_.peers(),
+                     peers_.peers() == 0 ? ", loopback only" : "");
 }
 
 }  // namespace hsim::hal

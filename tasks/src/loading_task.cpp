@@ -23,7 +23,7 @@ LoadingTask::LoadingTask(const config::LoadingConfig& c, double tick_s, bool ope
       trim_stick_(trim_stick),
       centre_(trim_stick) {
   if (!open_link) return;
-  if (std::string e = source_.open(c.link.host, c.link.port); !e.empty()) {
+  if (std::string e = source_.open(c.link.host, c.link.port, c.link.bind_address); !e.empty()) {
     throw std::runtime_error(fmt::format("control loader at {}:{}: {}", c.link.host, c.link.port, e));
   }
   report_.link_open = true;
@@ -101,6 +101,7 @@ void LoadingTask::step(const rt::TickContext& ctx) noexcept {
 
   ++r.steps;
   r.reports = source_.reports();
+  r.rejected_datagrams = source_.link().rejected();
   const hal::LoaderInceptorSample& l = source_.last();
   r.link_fresh = !l.stale;
   r.loader_status = l.loader_status;

@@ -42,6 +42,7 @@ MotionTask::MotionTask(const config::MotionConfig& c, double tick_s, bool open_l
   sc.frame_format = c.output.frame_format;
   sc.host = c.output.host;
   sc.port = c.output.port;
+  sc.bind_address = c.output.bind_address;
   sc.rate_hz = c.output.rate_hz;
   sc.task_rate_hz = task_rate_hz;
   sc.min_length_m = c.params.geometry.min_length_m;
@@ -90,6 +91,7 @@ const motion::MotionOutput& MotionTask::run(bool quit, std::int64_t now_ns) noex
   r.status = o.status;
   r.frames_sent = sender_.sent();
   r.send_errors = sender_.send_errors();
+  r.rejected_datagrams = sender_.rejected();
   const double t_s = static_cast<double>(r.steps) * period_s_;
   if (in.fresh_state) r.last_fresh_s = t_s;
   else ++r.stale_steps;

@@ -64,6 +64,15 @@ TEST(MotionConfig, ErrorsNameFileLineAndKey) {
   EXPECT_EQ(error_of("[loading.link]\nrate_hz = 1000\n", true), "rig.toml:2: loading.link.rate_hz: must be in [50, 400] (got 1000)");
   // Geometry whose neutral pose is outside the stroke.
   EXPECT_NE(error_of("[motion.geometry]\nstroke_m = 0.012\n", false).find("stroke too short"), std::string::npos);
+  // The links' rule (hal/udp_peer_rule.hpp): bound to loopback by default, so a platform or a
+  // loader on another machine needs this machine's address on its network.
+  EXPECT_EQ(error_of("[motion.output]\nhost = \"192.168.1.20\"\n", false).rfind("rig.toml:2: motion.output.host: the peer 192.168.1.20 is not on this machine", 0), 0u)
+      << error_of("[motion.output]\nhost = \"192.168.1.20\"\n", false);
+  EXPECT_EQ(error_of("[loading.link]\nhost = \"10.0.0.7\"\nbind_address = \"127.0.0.1\"\n", true)
+                .rfind("rig.toml:3: loading.link.bind_address: the peer 10.0.0.7 is not on this machine", 0), 0u);
+  EXPECT_EQ(error_of("[loading.link]\nhost = \"loader.local\"\n", true), "rig.toml:2: loading.link.host: must be a numeric IPv4 address (got \"loader.local\")");
+  EXPECT_EQ(error_of("[loading.link]\nhost = \"10.0.0.7\"\nbind_address = \"10.0.0.1\"\n", true), "");
+  EXPECT_EQ(error_of("[motion.output]\nhost = \"10.0.0.8\"\nbind_address = \"0.0.0.0\"\n", false), "");
 }
 
 TEST(RigFile, MotionAndLoadingAreOffUnlessTheRigFileHasThem) {

@@ -2,6 +2,9 @@
 // control-loader packets and the link monitor.
 #include <gtest/gtest.h>
 
+#include <arpa/inet.h>
+#include <sys/socket.h>
+
 #include <cmath>
 
 #include "hal/loading_protocol.hpp"
@@ -279,4 +282,90 @@ TEST(LoaderInceptorSource, ReportsBecomeInceptorAxesThatGoStaleWhenTheLinkIsLost
   judge(t0 + 600 * kMs);
   EXPECT_EQ(s.axis(Axis::kCyclicX).state, ChannelState::kFailed);
   EXPECT_EQ(hub.counters().stale[0], 1u);
+}
+
+// hal/udp_peer_rule.hpp on real sockets: a stranger is another loopback
+// address (127.0.0.2; the whole of 127/8 is this machine's) or another port
+// of the peer's address. Well-formed datagrams from either are counted and
+// never decoded.
+TEST(PeerRule, TheLoaderLinkTakesReportsFromTheLoaderOnly) {
+  UdpEndpoint loader, stranger, neighbour;
+  ASSERT_EQ(loader.open("127.0.0.1", 0), "");
+  ASSERT_EQ(stranger.open("127.0.0.2", 0), "");
+  ASSERT_EQ(neighbour.open("127.0.0.1", 0), "");  // same address as the loader, another port
+  LoaderHostLink host(100'000'000);
+  ASSERT_EQ(host.open("127.0.0.1", loader.local_port()), "");
+  sockaddr_in host_addr{};
+  host_addr.sin_family = AF_INET;
+  host_addr.sin_port = htons(host.local_port());
+  host_addr.sin_addr.s_addr = htonl(0x7F000001);
+  std::array<std::uint8_t, 256> buf{};
+  auto report = [&](UdpEndpoint& from, std::uint32_t seq, float position) {
+    LoaderReport r;
+    r.seq = seq;
+    r.axis[0].position_m = position;
+    r.buttons = 0xFF;
+    encode(r, buf);
+    ASSERT_TRUE(from.send_to(std::span<const std::uint8_t>(buf.data(), LoaderReport::kSize), host_addr));
+  };
+  // The strangers' sequence numbers are newer: had they been taken, the
+  // loader's own report would be refused as old.
+  report(stranger, 10, 0.09f);
+  report(neighbour, 11, 0.08f);
+  report(loader, 3, 0.01f);
+  LoaderInceptorSample s;
+  for (int i = 0; i < 100000 && s.seq == 0; ++i) s = host.poll(1'000'000);
+  for (int i = 0; i < 1000; ++i) s = host.poll(1'000'000);  // drain what is left
+  EXPECT_EQ(s.seq, 3u) << "only the loader's report is taken";
+  EXPECT_EQ(s.position_m[0], 0.01f);
+  EXPECT_EQ(host.rejected(), 2u);
+  EXPECT_EQ(host.monitor().stale_rejected(), 0u);
+}
+
+TEST(PeerRule, TheMotionLinkCountsWhatStrangersSend) {
+  UdpEndpoint platform, stranger;
+  ASSERT_EQ(platform.open("127.0.0.1", 0), "");
+  ASSERT_EQ(stranger.open("127.0.0.2", 0), "");
+  MotionSenderConfig c;
+  c.port = platform.local_port();
+  MotionSender s;
+  ASSERT_EQ(s.open(c), "");
+  // The sender's own address: it is bound to loopback, not to all interfaces.
+  sockaddr_in local{};
+  socklen_t len = sizeof local;
+  ASSERT_EQ(::getsockname(s.fd(), reinterpret_cast<sockaddr*>(&local), &len), 0);
+  EXPECT_EQ(ntohl(local.sin_addr.s_addr), 0x7F000001u);
+  local.sin_addr.s_addr = htonl(0x7F000001);
+  std::array<std::uint8_t, 8> junk{1, 2, 3, 4, 5, 6, 7, 8};
+  for (int i = 0; i < 3; ++i) ASSERT_TRUE(stranger.send_to(junk, local));
+  ASSERT_TRUE(platform.send_to(junk, local));
+  MotionSample m;
+  for (int k = 0; k < 2000 && s.rejected() + s.ignored() < 4; ++k) s.step(m, k);
+  EXPECT_EQ(s.rejected(), 3u);
+  EXPECT_EQ(s.ignored(), 1u) << "the platform's own datagram is drained, not counted as a stranger's";
+}
+
+TEST(PeerRule, ABindAddressMustReachThePeer) {
+  EXPECT_EQ(bind_reaches_peer("127.0.0.1", "127.0.0.1"), "");
+  EXPECT_EQ(bind_reaches_peer("192.168.1.10", "192.168.1.20"), "");
+  EXPECT_NE(bind_reaches_peer("127.0.0.1", "192.168.1.20").find("give bind_address"), std::string::npos);
+  EXPECT_NE(bind_reaches_peer("localhost", "127.0.0.1").find("numeric"), std::string::npos);
+  UdpEndpoint e;
+  ASSERT_EQ(e.open("", 0), "");  // "" is loopback, never all interfaces
+  sockaddr_in local{};
+  socklen_t len = sizeof local;
+  ASSERT_EQ(::getsockname(e.fd(), reinterpret_cast<sockaddr*>(&local), &len), 0);
+  EXPECT_EQ(ntohl(local.sin_addr.s_addr), 0x7F000001u);
+  EXPECT_NE(e.connect_to("192.168.1.20", 4123).find("not on this machine"), std::string::npos);
+  PeerFilter f;
+  sockaddr_in from{};
+  from.sin_family = AF_INET;
+  from.sin_addr.s_addr = htonl(0x0A000005);  // 10.0.0.5
+  from.sin_port = htons(47012);
+  EXPECT_FALSE(f.accept(from)) << "no peers: loopback only";
+  ASSERT_TRUE(f.allow({htonl(0x0A000005), 47012}));
+  EXPECT_TRUE(f.accept(from));
+  from.sin_port = htons(47013);
+  EXPECT_FALSE(f.accept(from)) << "a peer with a port: that port only";
+  EXPECT_EQ(f.rejected(), 2u);
 }

@@ -61,6 +61,10 @@ def filtered_summary(s):
     for k in ("cpu", "report_dir", "scenario_file", "latency", "place"):
         s.pop(k, None)
     s["executive"] = executive_schedule(s["executive"])
+    # Counters of datagrams refused from strangers (added after the recording; 0 on the virtual clock).
+    for link in ("motion", "loading"):
+        if link in s:
+            s[link] = {k: v for k, v in s[link].items() if k != "rejected_datagrams"}
     return json.dumps(s, sort_keys=True, separators=(",", ":"))
 
 

@@ -71,9 +71,13 @@ std::string arr6(const std::array<double, 6>& a) {
 int main(int argc, char** argv) {
   CLI::App app{"rig-sim: simulated motion platform and control loader on UDP"};
   std::string bind = "127.0.0.1", log_path, rig_path, policy = "hold-then-passive";
+  std::vector<std::string> hosts;
   int motion_port = 4123, loader_port = 5123;
   double timeout_ms = 100.0, rate_hz = 1000.0, duration_s = 0.0, hold_s = 2.0;
   app.add_option("--bind", bind, "IPv4 address to listen on");
+  app.add_option("--host", hosts,
+                 "address (or address:port) hsim runs on; datagrams from anywhere else are rejected "
+                 "(default: this machine's loopback only; repeatable)");
   app.add_option("--motion-port", motion_port, "UDP port for HSMO motion datagrams (0 = any free port)");
   app.add_option("--loader-port", loader_port, "UDP port for HSCL loader packets (0 = any free port)");
   app.add_option("--rig", rig_path, "rig file with [motion] and [loading] sections (default: built-in defaults)");
@@ -126,6 +130,13 @@ int main(int argc, char** argv) {
   if (std::string e = loader_sock.open(bind, static_cast<std::uint16_t>(loader_port)); !e.empty()) {
     std::fprintf(stderr, "rig-sim: loader: %s\n", e.c_str());
     return 2;
+  }
+  for (const std::string& h : hosts) {
+    hsim::hal::UdpPeer p;
+    if (!hsim::hal::parse_udp_peer(h, p) || !motion_sock.allow(p) || !loader_sock.allow(p)) {
+      std::fprintf(stderr, "rig-sim: --host %s: not an IPv4 address[:port] (or too many hosts)\n", h.c_str());
+      return 2;
+    }
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);

@@ -15,6 +15,7 @@ struct MotionOutputConfig {
   std::string kind = "hsmo";          // "hsmo" (pose datagram) or "frame" (generic frame)
   std::string host = "127.0.0.1";
   std::uint16_t port = 4123;
+  std::string bind_address = "127.0.0.1";  // hsim's side (hal/udp_peer_rule.hpp); "0.0.0.0" = all interfaces
   double rate_hz = 60.0;              // 60 Hz up to the motion task rate
   std::string frame_format;           // for kind = "frame" (hal::parse_frame_format grammar)
   double pose_range_m = 0.15;         // full scale of surge/sway/heave channels in a frame
@@ -37,6 +38,7 @@ MotionConfig read_motion(const Section& motion);
 struct LoaderLinkConfig {
   std::string host = "127.0.0.1";
   std::uint16_t port = 5123;
+  std::string bind_address = "127.0.0.1";  // hsim's side; reports are taken from host:port only
   double rate_hz = 200.0;             // 50-400 Hz
   double timeout_s = 0.100;           // link-loss detection, both sides
   std::string loss_policy = "hold-then-passive";  // or "passive"

@@ -32,7 +32,7 @@ class LoaderInceptorSource final : public InceptorSource {
   // `timeout_ns`: the host link's own loss timeout (LoaderInceptorSample::stale).
   LoaderInceptorSource(const std::array<LoaderTravel, kLoaderAxes>& travel, std::int64_t timeout_ns) noexcept;
   // Returns "" or why the socket could not be opened.
-  std::string open(const std::string& host, std::uint16_t port);
+  std::string open(const std::string& host, std::uint16_t port, const std::string& bind_address = "127.0.0.1");
   int fd() const noexcept override { return link_.fd(); }
   PollStatus poll(SourceOutput& out, rt::Nanos now) noexcept override;
   std::string describe() const override;

@@ -31,6 +31,7 @@ struct MotionSenderConfig {
   std::string frame_format;                // for frame = true
   std::string host = "127.0.0.1";
   std::uint16_t port = 4123;
+  std::string bind_address = "127.0.0.1";  // hsim's side of the link (hal/udp_peer_rule.hpp)
   double rate_hz = 60.0;
   double task_rate_hz = 384.6;             // the rate send() is called at
   double min_length_m = 0.0, max_length_m = 1.0;  // stroke, for L1..L6 channels
@@ -46,6 +47,11 @@ class MotionSender {
   bool step(const MotionSample& s, std::int64_t now_ns) noexcept;
   std::uint64_t sent() const noexcept { return sent_; }
   std::uint64_t send_errors() const noexcept { return errors_; }
+  // Datagrams that arrived on the link's socket from anyone but the platform
+  // (read and dropped every step; the platform's protocol sends nothing back).
+  std::uint64_t rejected() const noexcept { return sock_.rejected(); }
+  std::uint64_t ignored() const noexcept { return ignored_; }  // from the platform itself
+  int fd() const noexcept { return sock_.fd(); }
   std::size_t frame_size() const noexcept { return frame_size_; }
   const std::array<std::uint8_t, 256>& last_packet() const noexcept { return buf_; }
 
@@ -55,7 +61,7 @@ class MotionSender {
   UdpEndpoint sock_;
   double phase_ = 1.0;                     // output periods elapsed, send at >= 1
   std::uint32_t seq_ = 0;
-  std::uint64_t sent_ = 0, errors_ = 0;
+  std::uint64_t sent_ = 0, errors_ = 0, ignored_ = 0;
   std::size_t frame_size_ = 0;
   std::array<std::uint8_t, 256> buf_{};
 };
@@ -63,8 +69,11 @@ class MotionSender {
 class LoaderHostLink {
  public:
   explicit LoaderHostLink(std::int64_t timeout_ns = 100'000'000) noexcept : monitor_(timeout_ns) {}
-  std::string open(const std::string& host, std::uint16_t port);
+  // Binds to bind_address (an ephemeral port) and takes reports from host:port only.
+  std::string open(const std::string& host, std::uint16_t port, const std::string& bind_address = "127.0.0.1");
   bool send(LoaderCommand c, std::int64_t now_ns) noexcept;  // stamps seq and time
+  // Datagrams from anyone but the loader, dropped before decoding.
+  std::uint64_t rejected() const noexcept { return sock_.rejected(); }
   bool heartbeat(std::int64_t now_ns) noexcept;
   // Drains pending reports; returns the latest sample with `stale` set from
   // the timeout and the loader's own status.

@@ -10,6 +10,7 @@
 
 #include "hal/inceptor_source.hpp"
 #include "hal/rig_names.hpp"
+#include "hal/udp_peer_rule.hpp"
 #include "hal/udp_inceptor_datagram.hpp"
 
 namespace hsim::hal {
@@ -29,9 +30,8 @@ class UdpInceptorSource final : public InceptorSource {
 
  private:
   bool open_socket();
-  bool peer_allowed(const sockaddr_in& from) const noexcept;
   DeviceSpec spec_;
-  std::vector<UdpPeer> peers_;
+  PeerFilter peers_;  // hal/udp_peer_rule.hpp: the same rule as the rig links
   in_addr_t bind_addr_ = 0;
   int fd_ = -1;
   std::uint16_t bound_port_ = 0;

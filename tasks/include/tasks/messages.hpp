@@ -125,6 +125,7 @@ struct MotionReport {
   bool link_open = false;
   std::uint64_t frames_sent = 0;
   std::uint64_t send_errors = 0;
+  std::uint64_t rejected_datagrams = 0;  // arrived from anyone but the platform (hal/udp_peer_rule.hpp)
   std::uint64_t stale_steps = 0;         // steps without a fresh vehicle state
   std::uint64_t watchdog_parks = 0;      // parks the input watchdog started
   std::uint64_t limited_steps = 0;       // steps on which a shaper limit was binding
@@ -145,6 +146,7 @@ struct LoadingReport {
   std::uint64_t commands_sent = 0;
   std::uint64_t send_errors = 0;
   std::uint64_t reports = 0;             // loader reports accepted
+  std::uint64_t rejected_datagrams = 0;  // from anyone but the loader, dropped before decoding
   std::uint64_t stale_transitions = 0;   // axes going stale (hub counters)
   bool link_fresh = false;               // a report within the link timeout
   std::uint32_t loader_status = 0;       // hal::kLoaderStatus* bits of the newest report
