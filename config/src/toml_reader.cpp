@@ -1,7 +1,10 @@
 #include "config/toml_reader.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <fstream>
+#include <sstream>
 
 #include <fmt/format.h>
 
@@ -241,9 +244,27 @@ std::vector<Section> Section::array_of_tables(std::string_view key, std::size_t 
   return out;
 }
 
+namespace {
+// TOML is UTF-8 text: a file with a NUL byte (a binary file given by
+// mistake) is refused before the parser sees it, with the line, rather than
+// with the parser's message about the first key it cannot read.
+void refuse_binary(std::string_view text, const std::string& path) {
+  const auto nul = text.find('\0');
+  if (nul == std::string_view::npos) return;
+  const auto line = 1 + static_cast<std::int64_t>(std::count(text.begin(), text.begin() + static_cast<long>(nul), '\n'));
+  throw ConfigError(path, line, "", "contains a NUL byte (a TOML file is UTF-8 text)");
+}
+}  // namespace
+
 Document::Document(const std::string& path) : path_(path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(path, 0, "", "cannot be read");
+  std::ostringstream all;
+  all << in.rdbuf();
+  const std::string text = all.str();
+  refuse_binary(text, path);
   try {
-    table_ = toml::parse_file(path);
+    table_ = toml::parse(text, path);
   } catch (const toml::parse_error& e) {
     throw ConfigError(path, static_cast<std::int64_t>(e.source().begin.line), "", std::string(e.description()));
   }
@@ -252,6 +273,7 @@ Document::Document(const std::string& path) : path_(path) {
 Document Document::from_string(std::string_view text, const std::string& virtual_path) {
   Document d;
   d.path_ = virtual_path;
+  refuse_binary(text, virtual_path);
   try {
     d.table_ = toml::parse(text, virtual_path);
   } catch (const toml::parse_error& e) {

@@ -46,6 +46,19 @@ TEST(TomlReader, SyntaxErrorHasLine) {
   EXPECT_EQ(msg.rfind("test.toml:2: ", 0), 0u) << msg;
 }
 
+TEST(TomlReader, WhatTheFuzzerFoundIsAnErrorWithItsLine) {
+  // tests/hal/fuzz/fuzz_toml_visual.cpp: inputs on which Debian's toml++ 3.3
+  // asserts or reaches an unreachable point in its debug/clang builds; in
+  // hsim's build each is a ConfigError naming the file and line.
+  const auto none = [](const Document&) {};
+  EXPECT_EQ(error_of(std::string("[a]\nx = 1\n\0\n", 12), none), "test.toml:3: contains a NUL byte (a TOML file is UTF-8 text)");
+  EXPECT_EQ(error_of("[a]\n[# b]\n", none).rfind("test.toml:2: ", 0), 0u) << error_of("[a]\n[# b]\n", none);
+  EXPECT_EQ(error_of("[a]\nx = 1 \xc3\xa9\n", none).rfind("test.toml:2: ", 0), 0u);  // U+00E9 between tokens
+  EXPECT_EQ(error_of("\xc3\xa9[a]\n", none).rfind("test.toml:1: ", 0), 0u);
+  EXPECT_EQ(error_of("\xef\xbb\xbf[a]\nx = 1\n", [](const Document& d) { (void)d.root().section("a").number("x"); }), "")
+      << "a UTF-8 byte-order mark is allowed";
+}
+
 TEST(TomlReader, ArraysAndChoices) {
   Document d = Document::from_string("[g]\npos_m = [1.0, 2, 3.5]\nmode = \"b\"\n[[leg]]\nk = 1\n[[leg]]\nk = 2\n", "t.toml");
   auto g = d.root().section("g");

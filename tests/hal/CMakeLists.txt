@@ -12,7 +12,8 @@ hsim_test(test_hal_udp LABEL integration SOURCES test_udp_source.cpp LIBS hsim_h
 if(NOT HSIM_SANITIZE AND NOT HSIM_TSAN)
   find_program(HSIM_CLANGXX NAMES clang++-14 clang++)
   if(HSIM_CLANGXX)
-    foreach(_f IN ITEMS canaerospace can_signal candump udp_datagram hid_descriptor evemu)
+    foreach(_f IN ITEMS canaerospace can_signal candump udp_datagram hid_descriptor evemu loader_protocol
+                        motion_datagram hsim_visual toml_visual)
       add_test(NAME hal_fuzz_${_f}
                COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.sh ${HSIM_CLANGXX} ${CMAKE_SOURCE_DIR}
                        ${CMAKE_CURRENT_BINARY_DIR}/fuzz ${_f} 15)

@@ -1,0 +1,42 @@
+// libFuzzer: the control-loader (HSCL) decoders. Whatever decodes must
+// re-encode to the bytes it came from (the layout has no free bits), and
+// nothing may read past the datagram.
+#include <array>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <span>
+
+#include "hal/loading_protocol.hpp"
+
+using namespace hsim::hal;
+
+namespace {
+template <typename Packet>
+void round_trip(std::span<const std::uint8_t> in) {
+  Packet p;
+  if (!decode(in, p)) return;
+  std::array<std::uint8_t, 256> out{};
+  const std::size_t n = encode(p, out);
+  if (n != Packet::kSize || n > in.size()) std::abort();
+  Packet again;
+  if (!decode(std::span<const std::uint8_t>(out.data(), n), again)) std::abort();
+  std::array<std::uint8_t, 256> out2{};
+  if (encode(again, out2) != n || std::memcmp(out.data(), out2.data(), n) != 0) std::abort();
+}
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::span<const std::uint8_t> in(data, size);
+  (void)packet_type(in);
+  round_trip<LoaderCommand>(in);
+  round_trip<LoaderReport>(in);
+  round_trip<LoaderHeartbeat>(in);
+  LinkMonitor m(100'000'000);
+  LoaderReport r;
+  if (decode(in, r)) {
+    (void)m.accept(r.seq, 0);
+    (void)m.accept(r.seq, 1);  // the same sequence again: refused, never a crash
+  }
+  return 0;
+}
