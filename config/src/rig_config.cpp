@@ -10,6 +10,7 @@
 #include "config/executive_config.hpp"
 #include "config/toml_reader.hpp"
 #include "hal/rig_names.hpp"
+#include "hal/udp_peer_rule.hpp"
 
 namespace hsim::config {
 
@@ -236,6 +237,8 @@ hal::DeviceSpec read_device(const Section& s) {
       if (p.empty()) continue;
       hal::UdpPeer peer;
       if (!hal::parse_udp_peer(p, peer)) s.fail("peers", fmt::format("'{}' is not an IPv4 address[:port]", p));
+      if (d.peers.size() == hal::PeerFilter::kMaxPeers)
+        s.fail("peers", fmt::format("at most {} peers", hal::PeerFilter::kMaxPeers));
       d.peers.push_back(p);
     }
   }

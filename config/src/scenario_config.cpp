@@ -72,16 +72,18 @@ ScenarioConfig load_scenario(const std::string& path, const std::vector<std::str
 
 std::string format_utc(double utc_s) {
   using namespace std::chrono;
-  const double day = std::floor(utc_s / 86400.0);
-  const double second = utc_s - day * 86400.0;
+  // Whole microseconds first, so that a fraction never rounds up to ".000000".
+  const auto us = static_cast<std::int64_t>(std::llround(utc_s * 1e6));
+  const std::int64_t day = us >= 0 ? us / 86'400'000'000 : -((-us + 86'399'999'999) / 86'400'000'000);
+  const std::int64_t in_day = us - day * 86'400'000'000;
   const year_month_day ymd{sys_days{days{static_cast<int>(day)}}};
-  const int whole = static_cast<int>(std::floor(second));
-  const double fraction = second - whole;
+  const auto whole = static_cast<int>(in_day / 1'000'000);
+  const auto micro = static_cast<int>(in_day % 1'000'000);
   std::string text = fmt::format("{:04d}-{:02d}-{:02d}T{:02d}:{:02d}:{:02d}", static_cast<int>(ymd.year()),
                                  static_cast<unsigned>(ymd.month()), static_cast<unsigned>(ymd.day()), whole / 3600,
                                  whole / 60 % 60, whole % 60);
-  if (fraction > 5e-7) {
-    std::string f = fmt::format("{:.6f}", fraction).substr(1);  // ".500000"
+  if (micro != 0) {
+    std::string f = fmt::format(".{:06d}", micro);
     while (f.back() == '0') f.pop_back();
     text += f;
   }

@@ -24,7 +24,8 @@ std::string MotionSender::open(const MotionSenderConfig& c) {
 bool MotionSender::step(const MotionSample& s, std::int64_t now_ns) noexcept {
   // Nothing is read from the platform; what arrives is drained so that the
   // socket never holds it, and counted (from elsewhere: rejected()).
-  for (std::array<std::uint8_t, 64> scratch{}; sock_.receive(scratch) > 0;) ++ignored_;
+  std::array<std::uint8_t, 64> scratch{};
+  for (int i = 0; i < UdpEndpoint::kMaxReadsPerCall && sock_.receive(scratch) > 0; ++i) ++ignored_;
   // Decimation: an output rate at or above the task rate sends every step.
   phase_ += std::min(1.0, c_.rate_hz / c_.task_rate_hz);
   if (phase_ < 1.0 - 1e-9) return false;
@@ -75,7 +76,8 @@ bool LoaderHostLink::heartbeat(std::int64_t now_ns) noexcept {
 }
 
 const LoaderInceptorSample& LoaderHostLink::poll(std::int64_t now_ns) noexcept {
-  for (long n; (n = sock_.receive(buf_)) > 0;) {
+  long n = 0;
+  for (int i = 0; i < UdpEndpoint::kMaxReadsPerCall && (n = sock_.receive(buf_)) > 0; ++i) {
     LoaderReport r;
     if (!decode(std::span<const std::uint8_t>(buf_.data(), static_cast<std::size_t>(n)), r)) continue;
     if (!monitor_.accept(r.seq, now_ns)) continue;

@@ -64,7 +64,9 @@ bool UdpEndpoint::send_to(std::span<const std::uint8_t> data, const sockaddr_in&
 long UdpEndpoint::receive(std::span<std::uint8_t> buf, sockaddr_in* from) noexcept {
   sockaddr_in src{};
   socklen_t len = sizeof src;
-  for (;;) {
+  // At most kMaxReadsPerCall datagrams (strangers' included) per call, so
+  // that a flood cannot hold a periodic task in recvfrom.
+  for (int reads = 0; reads < kMaxReadsPerCall; ++reads) {
     len = sizeof src;
     const ssize_t n = ::recvfrom(fd_, buf.data(), buf.size(), MSG_DONTWAIT, reinterpret_cast<sockaddr*>(&src), &len);
     if (n < 0) return (errno == EAGAIN || errno == EWOULDBLOCK) ? 0 : -1;
@@ -72,6 +74,7 @@ long UdpEndpoint::receive(std::span<std::uint8_t> buf, sockaddr_in* from) noexce
     if (from != nullptr) *from = src;
     return static_cast<long>(n);
   }
+  return 0;
 }
 
 std::uint16_t UdpEndpoint::local_port() const noexcept {

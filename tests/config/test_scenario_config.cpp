@@ -61,6 +61,8 @@ TEST(ScenarioConfig, PlaceAndTimeOfDay) {
   EXPECT_EQ(hsim::config::format_utc(1782028812.5), "2026-06-21T08:00:12.5Z");
   EXPECT_EQ(hsim::config::format_utc(hsim::config::kDefaultUtcS), "2000-01-01T12:00:00Z");
   EXPECT_EQ(hsim::config::format_utc(951782400.0), "2000-02-29T00:00:00Z");  // a leap day
+  EXPECT_EQ(hsim::config::format_utc(1782028812.9999997), "2026-06-21T08:00:13Z");  // rounds to the microsecond
+  EXPECT_EQ(hsim::config::format_utc(-0.5), "1969-12-31T23:59:59.5Z");
   // --set takes a TOML date-time like the file, offsets included.
   const auto o = hsim::config::load_scenario(hsim::config::default_scenario_path(),
                                              {"place.utc=2026-12-21T18:30:00+01:00", "place.latitude_deg=-33.9"});

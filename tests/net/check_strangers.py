@@ -170,7 +170,7 @@ s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM); s.bind(("{STRANGER}", 0))
 H = struct.Struct("<4sHHIIqffffQII")
 rep = b"HSCL" + struct.pack("<HBB", 1, 2, 0) + struct.pack("<IqIII", 1, 0, 0, 0, 0xFF) + b"".join(
     struct.pack("<4f", 0.2, 0.0, 50.0, 0.0) for _ in range(4))
-motion = b"HSMO" + bytes(60)
+motion = b"HSMO" + struct.pack("<HBBIq6f6f", 1, 1, 3, 7, 0, *([0.0] * 6), *([0.6] * 6))  # docs/motion-output.md, 68 bytes
 seq = 1 << 20; end = time.time() + 4
 while time.time() < end:
     seq += 1

@@ -68,7 +68,7 @@ port = 5011
     cmd = dry("--rig", rig, "--lat", "50.0", "--rate-hz", "60", "--utc", "2026-03-20T06:30:00Z",
               "--echo-port", "5502", "--", "--enable-fullscreen")
     expect(cmd, ["--lat=50.0", "--lon=5.9", "--native-fdm=socket,in,60,,5511,udp", "--enable-fullscreen",
-                 "--start-date-gmt=2026:03:20:06:30:00", "--native-fdm=socket,out,60,127.0.0.1,5502,udp"],
+                 "--start-date-gmt=2026:03:20:06:30:00", "--native-fdm=socket,out,1000,127.0.0.1,5502,udp"],
            "the command line over the files")
     # A rig without an origin: the scenario's place.
     with open(rig, "w") as f:

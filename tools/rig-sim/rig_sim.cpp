@@ -138,6 +138,10 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  if (hosts.empty() && bind.rfind("127.", 0) != 0) {
+    std::fprintf(stderr, "rig-sim: note: bound to %s but no --host given: only loopback sources are taken "
+                         "(give --host with the address hsim runs on)\n", bind.c_str());
+  }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
 
@@ -331,8 +335,8 @@ int main(int argc, char** argv) {
   }
   max_v = std::max(max_v, win_v);
   max_a = std::max(max_a, win_a);
-  line(fmt::format(R"({{"type":"summary","t_ns":{},"datagrams":{},"lost":{},"rejected":{},"out_of_stroke_commands":{},"parks":{},"max_v_mps":{:.6f},"max_a_mps2":{:.6f},"min_length_m":{:.7f},"max_length_m":{:.7f},"final_length_m":{},"mode":"{}"}})",
-                   now_ns(), datagrams, motion_link.lost(), motion_link.stale_rejected(), out_of_stroke_cmds, parks,
+  line(fmt::format(R"({{"type":"summary","t_ns":{},"datagrams":{},"lost":{},"rejected":{},"motion_rejected_peer":{},"loader_rejected_peer":{},"out_of_stroke_commands":{},"parks":{},"max_v_mps":{:.6f},"max_a_mps2":{:.6f},"min_length_m":{:.7f},"max_length_m":{:.7f},"final_length_m":{},"mode":"{}"}})",
+                   now_ns(), datagrams, motion_link.lost(), motion_link.stale_rejected(), motion_sock.rejected(), loader_sock.rejected(), out_of_stroke_cmds, parks,
                    max_v, max_a, min_len, max_len, arr6(shaper.position()), name(mode)));
   if (log != stdout) std::fclose(log);
   return 0;

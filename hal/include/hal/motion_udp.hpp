@@ -18,6 +18,7 @@ namespace hsim::hal {
 
 class UdpEndpoint {
  public:
+  static constexpr int kMaxReadsPerCall = 64;
   UdpEndpoint() = default;
   ~UdpEndpoint();
   UdpEndpoint(const UdpEndpoint&) = delete;
@@ -35,6 +36,7 @@ class UdpEndpoint {
   // Non-blocking: returns bytes of the next datagram from the peer (without
   // a peer: from a loopback source), 0 if none is pending, -1 on error;
   // datagrams from elsewhere are read, counted in rejected() and dropped.
+  // Reads at most kMaxReadsPerCall datagrams per call (0 after that).
   long receive(std::span<std::uint8_t> buf, sockaddr_in* from = nullptr) noexcept;
   std::uint64_t rejected() const noexcept { return filter_.rejected(); }
   // Another source receive() takes, for an endpoint that answers whoever
