@@ -20,12 +20,10 @@ import csv
 import json
 import os
 import shutil
-import socket
 import struct
 import subprocess
 import sys
 import tempfile
-import threading
 import time
 
 hsim, rig_sim = sys.argv[1], sys.argv[2]
@@ -68,11 +66,8 @@ def teardown():
     sh("ip", "netns", "del", NS, check=False)
 
 
-def hsin(seq, axes):
-    return HSIN.pack(b"HSIN", 1, 56, seq, 0x0F, time.monotonic_ns(), *axes, 0, 10000, 0)
-
-
 def loader_report(seq):
+    """An HSCL report (docs/control-loading.md): the sticks at 0.2 m, every button pressed."""
     head = b"HSCL" + struct.pack("<HBB", 1, 2, 0)
     body = struct.pack("<IqIII", seq, 0, 0, 0, 0xFF)
     axes = b"".join(struct.pack("<4f", 0.2, 0.0, 50.0, 0.0) for _ in range(4))
@@ -142,7 +137,7 @@ bind_address = "{HOST}"
         procs.append(in_ns(f"""
 import socket, struct, time
 s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM); s.bind(("{RIG}", 0))
-H = struct.Struct("<4sHHIIqffffQII"); seq = 0; end = time.time() + 30
+H = struct.Struct("{HSIN.format}"); seq = 0; end = time.time() + 30
 while time.time() < end:
     seq += 1
     s.sendto(H.pack(b"HSIN", 1, 56, seq, 0x0F, time.monotonic_ns(), 0.0, 0.0, 0.5, 0.0, 0, 10000, 0), ("{HOST}", {INCEPTOR_PORT}))
@@ -167,9 +162,8 @@ while time.time() < end:
         stranger = in_ns(f"""
 import socket, struct, time
 s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM); s.bind(("{STRANGER}", 0))
-H = struct.Struct("<4sHHIIqffffQII")
-rep = b"HSCL" + struct.pack("<HBB", 1, 2, 0) + struct.pack("<IqIII", 1, 0, 0, 0, 0xFF) + b"".join(
-    struct.pack("<4f", 0.2, 0.0, 50.0, 0.0) for _ in range(4))
+H = struct.Struct("{HSIN.format}")
+rep = bytes.fromhex("{loader_report(1).hex()}")
 motion = b"HSMO" + struct.pack("<HBBIq6f6f", 1, 1, 3, 7, 0, *([0.0] * 6), *([0.6] * 6))  # docs/motion-output.md, 68 bytes
 seq = 1 << 20; end = time.time() + 4
 while time.time() < end:
