@@ -17,6 +17,14 @@ option(HSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer
 option(HSIM_TSAN "Build with ThreadSanitizer" OFF)
 option(HSIM_BUILD_TESTS "Build the test suite" ON)
 option(HSIM_BUILD_BENCH "Build the benchmarks" ON)
+# Fault injection for the soak and the crash tests (tasks/test_faults.hpp):
+# in the test trees only, never in the release build of `scripts/dev run`.
+if(HSIM_BUILD_TESTS)
+  set(_hsim_hooks_default ON)
+else()
+  set(_hsim_hooks_default OFF)
+endif()
+option(HSIM_TEST_HOOKS "Compile the test builds' fault injection (hsim run --test-fault)" ${_hsim_hooks_default})
 
 include(cmake/hsim.cmake)
 

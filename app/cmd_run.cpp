@@ -2,9 +2,11 @@
 // port-quarter approach at 12 kt in sea state 5, flown by the automatic
 // pilot) in real time, or as fast as possible on the virtual clock, and
 // leaves a report directory.
+#include <sys/prctl.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -47,16 +49,43 @@ struct Options {
   std::vector<std::string> set;
   std::string rig;
   std::vector<std::string> visual_to;
+  std::vector<std::string> test_faults;  // test builds only (tasks/test_faults.hpp)
+  long long parent_pid = 0;
 };
+
+// A campaign's worker ends with its campaign: the kernel sends SIGTERM when
+// the parent dies (PR_SET_PDEATHSIG), and a parent gone before that was set
+// is noticed by the parent's pid having changed.
+void exit_with_parent(long long parent_pid) {
+  if (parent_pid <= 0) return;
+  prctl(PR_SET_PDEATHSIG, SIGTERM);
+  if (static_cast<long long>(getppid()) != parent_pid) {
+    throw std::runtime_error(fmt::format("--parent-pid {}: the parent has already exited", parent_pid));
+  }
+}
 
 struct Live {
   const tasks::Simulation* sim;
   InceptorRun* inceptors = nullptr;
+  // summary.json while the run goes on (run_report.hpp), about once a second.
+  const LoadedSetup* setup = nullptr;
+  const std::string* dir = nullptr;
+  const RunLife* life = nullptr;
+  unsigned calls = 0;
+  bool progress_failed = false;
 };
 
 void live_status(const rt::Executive& ex, void* user) {
-  const auto* live = static_cast<const Live*>(user);
+  auto* live = static_cast<Live*>(user);
   if (live->inceptors != nullptr) live->inceptors->drain();
+  if (live->dir != nullptr && ++live->calls % 5 == 0 && !live->progress_failed) {
+    try {
+      write_progress_summary(*live->dir, *live->setup, *live->sim, ex, *live->life);
+    } catch (const std::exception& e) {
+      live->progress_failed = true;  // said once; the run goes on
+      std::fprintf(stderr, "\nhsim run: WARNING: %s (summary.json is no longer updated during the run)\n", e.what());
+    }
+  }
   if (isatty(STDERR_FILENO) == 0) return;
   tasks::SimState s;
   live->sim->state().read(s);
@@ -72,6 +101,7 @@ void live_status(const rt::Executive& ex, void* user) {
 }
 
 void run(const Options& o) {
+  exit_with_parent(o.parent_pid);
   std::vector<std::string> overrides = o.set;
   if (o.seed >= 0) overrides.push_back(fmt::format("scenario.seed={}", o.seed));
   if (o.duration_s > 0) overrides.push_back(fmt::format("mission.duration_s={}", o.duration_s));
@@ -91,6 +121,11 @@ void run(const Options& o) {
   setup.sim.motion = rig_file.motion;
   setup.sim.loading = rig_file.loading;
   setup.sim.rig_links = !fast;
+  for (const std::string& f : o.test_faults) {
+    if (std::string err = tasks::parse_test_fault(f, setup.sim.test_faults); !err.empty()) {
+      throw std::runtime_error(fmt::format("--test-fault {}: {}", f, err));
+    }
+  }
   const std::string dir = o.report_dir.empty() ? timestamped_report_dir(setup.sim.scenario.name) : o.report_dir;
   std::filesystem::create_directories(dir);
 
@@ -154,7 +189,8 @@ void run(const Options& o) {
   eo.job_timing = o.job_timing == "wall" ? rt::JobTiming::kWall : rt::JobTiming::kThreadCpu;
   rt::Executive ex(schedule, eo);
   sim.attach(&ex);
-  Live live{&sim, inceptors.get()};
+  RunLife life;
+  Live live{&sim, inceptors.get(), &setup, &dir, &life};
   ex.set_monitor(&live_status, &live);
   ex.set_on_start(
       [](const rt::Executive& e, void*) {
@@ -168,6 +204,8 @@ void run(const Options& o) {
   const auto ticks = static_cast<std::uint64_t>(std::ceil((setup.sim.scenario.duration_s + 1.0) / setup.sim.dt_s));
   bool ok = false;
   RunCpu cpu;
+  life.started_unix_s = unix_now_s();
+  write_progress_summary(dir, setup, sim, ex, life);
   {
     StopOnSignal guard(ex);
     const CpuClock before = CpuClock::now();
@@ -185,10 +223,12 @@ void run(const Options& o) {
     exit_code() = 3;
     return;
   }
+  const int sig = StopOnSignal::signal_number();
+  life.ended_by = sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : sim.mission().finished ? "mission" : "duration";
   nlohmann::json extra = nlohmann::json::object();
   if (inceptors) extra["inceptors"] = inceptors->report(sim);
   const nlohmann::json summary =
-      write_run_report(dir, setup, sim, ex, StopOnSignal::interrupted(), !o.no_plots && !o.no_history, cpu, extra);
+      write_run_report(dir, setup, sim, ex, life, !o.no_plots && !o.no_history, cpu, extra);
   if (o.json) {
     std::cout << summary.dump(2) << "\n";
   } else if (!o.quiet) {
@@ -218,6 +258,11 @@ void add_run(CLI::App& app) {
   cmd->add_option("--job-timing", o.job_timing,
                   "Per-job CPU time: thread-cpu (exact; a system call per job) or wall (CLOCK_MONOTONIC; batch runs)")
       ->check(CLI::IsMember({"thread-cpu", "wall"}));
+  cmd->add_option("--parent-pid", o.parent_pid, "End when this parent process ends (campaign workers)")->group("");
+  if constexpr (tasks::kTestHooks) {
+    cmd->add_option("--test-fault", o.test_faults,
+                    "Test builds only: inject nan@T or overrun@T:TASK:RELEASES:MS (repeatable; tasks/test_faults.hpp)");
+  }
   cmd->callback([] { run(o); });
 }
 

@@ -13,7 +13,9 @@
 
 #include "common/units.hpp"
 #include "config/scenario_config.hpp"
+#include "atomic_file.hpp"
 #include "gnuplot.hpp"
+#include "pilot/pilot.hpp"
 #include "rt/report.hpp"
 
 namespace hsim::app {
@@ -189,9 +191,56 @@ CpuClock CpuClock::now() noexcept {
   return {seconds(ru.ru_utime), seconds(ru.ru_stime), std::chrono::duration<double>(wall).count()};
 }
 
+double unix_now_s() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
+}
+
+namespace {
+
+std::string utc_text(double unix_s) { return config::format_utc(unix_s); }
+
+std::uint64_t deadline_misses(const rt::Executive& ex) {
+  std::uint64_t n = 0;
+  for (std::size_t i = 0; i < ex.size(); ++i) n += ex.stats(i).deadline_misses.load(std::memory_order_relaxed);
+  return n;
+}
+
+}  // namespace
+
+void write_progress_summary(const std::string& dir, const LoadedSetup& setup, const tasks::Simulation& sim,
+                            const rt::Executive& ex, const RunLife& life) {
+  const mission::MissionStatus m = sim.mission();
+  tasks::SimState s;
+  const bool stepped = sim.state().read(s) != 0;
+  const double now = unix_now_s();
+  const nlohmann::json j = {
+      {"run",
+       {{"finished", false},
+        {"started_utc", utc_text(life.started_unix_s)},
+        {"updated_utc", utc_text(now)},
+        {"updated_unix_s", now},
+        {"wall_s", now - life.started_unix_s},
+        {"sim_time_s", stepped ? s.t_s : 0.0}}},
+      {"scenario", setup.sim.scenario.name},
+      {"scenario_file", setup.sim.scenario.path},
+      {"seed", setup.sim.scenario.seed},
+      {"mission",
+       {{"result", mission::to_string(m.result)},
+        {"phase", stepped ? pilot::to_string(static_cast<pilot::Phase>(s.pilot_phase)) : "start"},
+        {"human_in_control", stepped && s.human_in_control}}},
+      {"recorder", {{"rows", sim.recorder_rows()}, {"dropped", sim.recorder_drops()}, {"file", "history.csv"}}},
+      {"executive", {{"ticks", ex.ticks_done()}, {"deadline_misses", deadline_misses(ex)}}},
+      {"report_dir", dir},
+  };
+  write_atomically(dir + "/summary.json", j.dump(2) + "\n");
+}
+
 nlohmann::json write_run_report(const std::string& dir, const LoadedSetup& setup, const tasks::Simulation& sim,
-                                const rt::Executive& ex, bool interrupted, bool plots, const RunCpu& cpu,
+                                const rt::Executive& ex, const RunLife& life, bool plots, const RunCpu& cpu,
                                 const nlohmann::json& extra) {
+  const bool interrupted = life.ended_by == "SIGINT" || life.ended_by == "SIGTERM";
   const mission::MissionStatus m = sim.mission();
   const auto& sc = setup.sim.scenario;
   nlohmann::json mission = {{"result", mission::to_string(m.result)}, {"reason", m.reason}, {"time_s", m.t_s}};
@@ -253,6 +302,11 @@ nlohmann::json write_run_report(const std::string& dir, const LoadedSetup& setup
         {"utc_at_start", config::format_utc(sim.setup().visual_origin.utc_at_zero_s)}}},
       {"clock", exec["clock"]},
       {"interrupted", interrupted},
+      {"run",
+       {{"finished", true},
+        {"ended_by", life.ended_by},
+        {"started_utc", utc_text(life.started_unix_s)},
+        {"ended_utc", utc_text(unix_now_s())}}},
       {"mission", mission},
       {"trim",
        {{"speed_kt", sc.ship_speed_kt + sc.start_speed_kt},
@@ -305,7 +359,7 @@ nlohmann::json write_run_report(const std::string& dir, const LoadedSetup& setup
   }
   for (const auto& [k, v] : extra.items()) j[k] = v;
   add_rig_sections(j, sim);
-  std::ofstream(dir + "/summary.json") << j.dump(2) << "\n";
+  write_atomically(dir + "/summary.json", j.dump(2) + "\n");
   if (plots) {
     std::vector<std::string> names;
     if (extra.contains("inceptors")) {
@@ -315,7 +369,7 @@ nlohmann::json write_run_report(const std::string& dir, const LoadedSetup& setup
     if (!err.empty()) j["plot_errors"] = err;
   }
   j["report_dir"] = dir;
-  std::ofstream(dir + "/summary.json") << j.dump(2) << "\n";
+  write_atomically(dir + "/summary.json", j.dump(2) + "\n");
   return j;
 }
 

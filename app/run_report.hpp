@@ -35,9 +35,29 @@ struct CpuClock {
   }
 };
 
-// `extra`: more top-level sections for summary.json (e.g. "inceptors").
+// The life of a run, summary.json's "run" section: when it began (wall
+// clock) and what ended it.
+struct RunLife {
+  double started_unix_s = 0.0;
+  // "" while it runs; "mission" (landed, waved off, crashed, ditched),
+  // "duration" (mission.duration_s reached), "SIGINT", "SIGTERM".
+  std::string ended_by;
+};
+double unix_now_s() noexcept;
+
+// summary.json while the run goes on: "run": {"finished": false, ...} with
+// the simulated time reached, the mission's phase, the recorder's rows and
+// the deadline misses so far. Written at the start and about once a second
+// by the supervising thread (never the periodic path), through a temporary
+// and a rename, so a run killed with SIGKILL leaves a whole file that says
+// it did not finish.
+void write_progress_summary(const std::string& dir, const LoadedSetup& setup, const tasks::Simulation& sim,
+                            const rt::Executive& ex, const RunLife& life);
+
+// The final summary.json ("run": {"finished": true, "ended_by": ...}) and the
+// plots. `extra`: more top-level sections (e.g. "inceptors").
 nlohmann::json write_run_report(const std::string& dir, const LoadedSetup& setup, const tasks::Simulation& sim,
-                                const rt::Executive& ex, bool interrupted, bool plots, const RunCpu& cpu,
+                                const rt::Executive& ex, const RunLife& life, bool plots, const RunCpu& cpu,
                                 const nlohmann::json& extra = nlohmann::json::object());
 
 // latency.png (stick-to-display and input age histograms) and tasks.png

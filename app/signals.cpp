@@ -9,8 +9,8 @@ volatile std::sig_atomic_t g_interrupted = 0;
 struct sigaction g_old_int {};
 struct sigaction g_old_term {};
 
-void on_signal(int) {
-  g_interrupted = 1;
+void on_signal(int sig) {
+  g_interrupted = sig;
   if (g_executive != nullptr) g_executive->stop();
 }
 }  // namespace
@@ -32,5 +32,6 @@ StopOnSignal::~StopOnSignal() {
 }
 
 bool StopOnSignal::interrupted() noexcept { return g_interrupted != 0; }
+int StopOnSignal::signal_number() noexcept { return static_cast<int>(g_interrupted); }
 
 }  // namespace hsim::app

@@ -12,6 +12,7 @@ class StopOnSignal {
   StopOnSignal(const StopOnSignal&) = delete;
   StopOnSignal& operator=(const StopOnSignal&) = delete;
   static bool interrupted() noexcept;
+  static int signal_number() noexcept;  // the signal that ended the run (SIGINT, SIGTERM), 0 = none
 };
 
 }  // namespace hsim::app

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "atomic_file.hpp"
 #include "campaign/campaign.hpp"
 
 namespace hsim::app::campaign_detail {
@@ -15,8 +16,6 @@ using ojson = nlohmann::ordered_json;
 
 std::string fnv1a_hex(const std::string& text);
 std::string read_text(const std::string& path);
-// Writes a temporary file beside `path` and renames it over `path`.
-void write_atomically(const std::string& path, const std::string& text);
 // A TOML-ish literal ("12", "true", "\"stern\"") as a JSON value.
 ojson value_of(const std::string& text);
 // j["a"]["b"] for "a.b"; null when absent.

@@ -29,19 +29,6 @@ std::string read_text(const std::string& path) {
   return ss.str();
 }
 
-// Writes `text` to `path` through a temporary and a rename, so a reader (or
-// a crash) never sees half a file.
-void write_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = fmt::format("{}.tmp.{}", path, getpid());
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    f << text;
-    f.flush();
-    if (!f) throw std::runtime_error(fmt::format("{}: cannot write", tmp));
-  }
-  fs::rename(tmp, path);
-}
-
 // A TOML value text (as in an override) as JSON: "stern" -> string, 5 -> number.
 ojson value_of(const std::string& text) {
   if (!text.empty() && text.front() == '"') return text.substr(1, text.size() - 2);

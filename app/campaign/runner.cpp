@@ -135,6 +135,8 @@ ojson make_row(const Campaign& c, const config::CampaignRun& r, const std::strin
     } catch (const std::exception& e) {
       error = fmt::format("unreadable summary.json: {}", e.what());
     }
+    // The summary written while a run goes on ("finished": false) is not a result.
+    if (error.empty() && !summary.value("/run/finished"_json_pointer, false)) error = "the run did not finish (summary.json)";
   }
   interrupted = error.empty() && summary.value("interrupted", false);
   row["status"] = error.empty() ? "ok" : "failed";
@@ -230,7 +232,10 @@ ExecuteResult execute_campaign(const Campaign& c, const CampaignRequest& req) {
                                   "--duration-s", fmt::format("{}", c.spec.duration_s), "--report", rd,
                                   // The kernel's rusage is the CPU figure of a batch run; per-job
                                   // thread CPU clocks would add two system calls per job to it.
-                                  "--job-timing", "wall"};
+                                  "--job-timing", "wall",
+                                  // A campaign killed with SIGKILL leaves no orphan run behind
+                                  // to race the resumed campaign's run of the same row.
+                                  "--parent-pid", fmt::format("{}", getpid())};
     if (!c.spec.history) args.push_back("--no-history");
     if (!c.spec.visual) args.push_back("--no-visual");
     for (const auto& o : run_overrides(c, r)) {

@@ -83,7 +83,7 @@ bool Executive::run(std::uint64_t ticks) {
   return options_.clock == ClockKind::kVirtual ? run_virtual(ticks) : run_real(ticks);
 }
 
-void Executive::job(std::size_t i, std::uint64_t k, Nanos release, Nanos wake) {
+void Executive::job(std::size_t i, std::uint64_t k, Nanos release, Nanos wake, bool backlog) {
   const TaskSpec& spec = table_[i];
   TaskStats& st = *stats_[i];
   TickContext ctx;
@@ -112,11 +112,12 @@ void Executive::job(std::size_t i, std::uint64_t k, Nanos release, Nanos wake) {
   if (spec.budget_us > 0 && cpu > static_cast<Nanos>(spec.budget_us) * kNanosPerMicro) st.bump(st.budget_overruns);
   if (response > period) {
     st.bump(st.deadline_misses);
-    // Attribute the miss to the largest of its three parts.
+    // Attribute the miss to the largest of its three parts; a start delayed
+    // by the task's own previous job is its backlog, not the kernel's latency.
     const Nanos late = wake - release;
     const Nanos preempted = (end - wake) - cpu;
     MissCause cause = MissCause::kLongStep;
-    if (late >= cpu && late >= preempted) cause = MissCause::kLateWakeup;
+    if (late >= cpu && late >= preempted) cause = backlog ? MissCause::kBacklog : MissCause::kLateWakeup;
     else if (preempted > cpu) cause = MissCause::kPreempted;
     st.bump(st.miss_causes[static_cast<int>(cause)]);
     st.log_miss({ctx.tick, late, cpu, preempted, cause});
@@ -136,7 +137,7 @@ bool Executive::run_virtual(std::uint64_t ticks) {
       if (t < spec.offset || (t - spec.offset) % spec.divisor != 0) continue;
       const std::uint64_t k = (t - spec.offset) / spec.divisor;
       const Nanos release = static_cast<Nanos>(t) * options_.tick_ns;
-      job(i, k, release, release);
+      job(i, k, release, release, false);
     }
   }
   elapsed_ns_ = monotonic_now() - t0;
@@ -171,7 +172,7 @@ void* Executive::thread_main(void* arg) {
       st.wakeup_hist.add(lat);
       st.raise_max(st.wakeup_max_ns, lat);
     }
-    ex.job(i, k, release, wake);
+    ex.job(i, k, release, wake, late);
     prev_end = monotonic_now();
     ++k;
     if (spec.policy == OverrunPolicy::kSkipToLatest && prev_end > base + static_cast<Nanos>(k) * period) {

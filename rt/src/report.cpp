@@ -13,6 +13,7 @@ const char* cause_name(MissCause c) {
     case MissCause::kLateWakeup: return "late_wakeup";
     case MissCause::kLongStep: return "long_step";
     case MissCause::kPreempted: return "preempted";
+    case MissCause::kBacklog: return "backlog";
     case MissCause::kCount: break;
   }
   return "unknown";
@@ -63,9 +64,9 @@ std::string format_table(const Executive& ex) {
                        s.wakeup_hist.percentile_us(0.99), us(s.wakeup_max_ns.load()));
     const std::uint64_t misses = s.deadline_misses.load();
     if (misses > 0) {
-      out += fmt::format("{:<11}   misses by cause: late wake-up {}, long step {}, preempted {}\n", "",
+      out += fmt::format("{:<11}   misses by cause: late wake-up {}, long step {}, preempted {}, backlog {}\n", "",
                          s.misses_by(MissCause::kLateWakeup), s.misses_by(MissCause::kLongStep),
-                         s.misses_by(MissCause::kPreempted));
+                         s.misses_by(MissCause::kPreempted), s.misses_by(MissCause::kBacklog));
       // The worst logged one, so the reader sees the size of the problem.
       const std::uint32_t n = s.miss_log_count.load(std::memory_order_acquire);
       std::uint32_t worst = 0;
@@ -107,7 +108,8 @@ nlohmann::json to_json(const Executive& ex, bool with_histograms) {
         {"deadline_misses_by_cause",
          {{"late_wakeup", s.misses_by(MissCause::kLateWakeup)},
           {"long_step", s.misses_by(MissCause::kLongStep)},
-          {"preempted", s.misses_by(MissCause::kPreempted)}}},
+          {"preempted", s.misses_by(MissCause::kPreempted)},
+          {"backlog", s.misses_by(MissCause::kBacklog)}}},
         {"misses", miss_list(s, ex.options().tick_ns)},
         {"skipped_releases", s.skipped_releases.load()},
         {"late_releases", s.late_releases.load()},

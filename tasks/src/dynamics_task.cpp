@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "afcs/afcs.hpp"
 #include "common/frames.hpp"
@@ -163,6 +164,11 @@ void DynamicsTask::step(const rt::TickContext& ctx) noexcept {
   tracker_.update(t, cr, body, deck);
   const ship::MonitorOutput& mon = monitor_.update(deck, dt);
   if (mon.period_closed && period_count_ < periods_.size()) periods_[period_count_++] = mon.closed;
+  if constexpr (kTestHooks) {
+    if (setup_.test_faults.nan_at_s >= 0.0 && t + 1e-9 >= setup_.test_faults.nan_at_s) {
+      heli_state_.rotor.speed_radps = std::numeric_limits<double>::quiet_NaN();
+    }
+  }
   heli::Outputs out;
   const heli::Status status = models_.heli.step(heli_state_, in, dt, &out);
 

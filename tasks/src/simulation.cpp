@@ -85,6 +85,32 @@ Simulation::Simulation(const SimSetup& setup) : setup_(setup), heli_(setup.aircr
   d.pilot.publish(po);
   d.afcs.publish(AfcsOut{});
   d.mission.publish(MissionStatus{});
+
+  // A test build's overrun storms: the stormed tasks run wrapped.
+  if constexpr (kTestHooks) {
+    for (const ScheduleRow& row : kSchedule) {
+      if (rt::Task* t = task_of(row.id); t != nullptr) {
+        for (std::size_t i = 0; i < setup_.test_faults.storm_count; ++i) {
+          if (setup_.test_faults.storms[i].task == row.id) {
+            storms_[static_cast<std::size_t>(row.id)] = std::make_unique<StormTask>(*t, row.id, setup_.test_faults);
+            break;
+          }
+        }
+      }
+    }
+  }
+}
+
+rt::Task* Simulation::task_of(TaskId id) const noexcept {
+  switch (id) {
+    case TaskId::kDynamics: return dynamics_.get();
+    case TaskId::kSas: return sas_.get();
+    case TaskId::kAutopilot: return autopilot_.get();
+    case TaskId::kVisual: return visual_.get();
+    case TaskId::kMotion: return motion_.get();
+    case TaskId::kLoading: return loading_.get();
+  }
+  return nullptr;
 }
 
 Simulation::~Simulation() { recorder_.stop(); }
@@ -92,25 +118,15 @@ Simulation::~Simulation() { recorder_.stop(); }
 std::vector<rt::ScheduledTask> Simulation::schedule() {
   std::vector<rt::ScheduledTask> rows;
   for (const ScheduleRow& row : kSchedule) {
-    rt::ScheduledTask r{row.spec, nullptr};
-    switch (row.id) {
-      case TaskId::kDynamics: r.task = dynamics_.get(); break;
-      case TaskId::kSas: r.task = sas_.get(); break;
-      case TaskId::kAutopilot: r.task = autopilot_.get(); break;
-      case TaskId::kVisual:
-        r.task = visual_.get();
-        r.spec.divisor = setup_.visual_divisor;
-        break;
-      case TaskId::kMotion:
-        r.task = motion_.get();
-        if (motion_) r.spec.divisor = motion_->divisor();
-        break;
-      case TaskId::kLoading:
-        r.task = loading_.get();
-        if (loading_) r.spec.divisor = loading_->divisor();
-        break;
-    }
+    rt::ScheduledTask r{row.spec, task_of(row.id)};
     if (r.task == nullptr) continue;  // not configured (row.present)
+    switch (row.id) {
+      case TaskId::kVisual: r.spec.divisor = setup_.visual_divisor; break;
+      case TaskId::kMotion: r.spec.divisor = motion_->divisor(); break;
+      case TaskId::kLoading: r.spec.divisor = loading_->divisor(); break;
+      default: break;
+    }
+    if (const auto& storm = storms_[static_cast<std::size_t>(row.id)]; storm) r.task = storm.get();
     if (r.spec.offset >= r.spec.divisor) r.spec.offset = 0;
     rows.push_back(r);
   }

@@ -126,6 +126,44 @@ f_ = os.path.join(TMP, "f")
 campaign("--runs", "8", "--duration-s", "6", "--jobs", "2", "--out", f_)
 check(deterministic(rows(e), measured) == deterministic(rows(f_), measured), "the resumed campaign's rows equal an uninterrupted one")
 
+# 3b. SIGKILL of the campaign itself (no handler, no forwarding) with two runs in flight: its
+# workers end with it (none is left to race the resumed campaign), and the resumed campaign ends
+# with every row once, equal to the uninterrupted one.
+k = os.path.join(TMP, "k")
+proc = subprocess.Popen([HSIM, "campaign", "--no-progress", "--runs", "8", "--duration-s", "6", "--jobs", "2", "--out", k],
+                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+deadline = time.time() + 300
+def k_rows():
+    runs = os.path.join(k, "runs")
+    return [r for r in (os.listdir(runs) if os.path.isdir(runs) else []) if os.path.exists(os.path.join(runs, r, "row.json"))]
+def workers_of(campaign_dir):
+    out = []
+    for pid in os.listdir("/proc"):
+        try:
+            with open(f"/proc/{pid}/cmdline", "rb") as f:
+                args = f.read().split(b"\0")
+        except OSError:
+            continue
+        if b"run" in args and any(campaign_dir.encode() in a for a in args):
+            out.append(int(pid))
+    return out
+while len(k_rows()) < 2 and time.time() < deadline and proc.poll() is None:
+    time.sleep(0.05)
+in_flight = workers_of(k)
+proc.send_signal(signal.SIGKILL)
+proc.wait(timeout=30)
+check(len(in_flight) >= 1, f"runs were in flight at the kill ({len(in_flight)})")
+end = time.time() + 30
+while workers_of(k) and time.time() < end:
+    time.sleep(0.1)
+check(not workers_of(k), "no worker outlives a campaign killed with SIGKILL")
+done_before = len(k_rows())
+p = campaign("--runs", "8", "--duration-s", "6", "--jobs", "2", "--out", k, "--json")
+rk = rows(k)
+check(2 <= done_before < 8 and len(rk) == 8, f"resumed after {done_before} rows, ends with 8 ({len(rk)})")
+check(len({r["index"] for r in rk}) == 8, "every row once: no duplicate, none missing")
+check(deterministic(rk, measured) == deterministic(rows(f_), measured), "the rows equal an uninterrupted campaign's")
+
 # 4. One failing run (180 kt cannot be trimmed: above what the rotor can fly) does not stop the others.
 spec = os.path.join(TMP, "failing.toml")
 with open(spec, "w") as f:

@@ -60,10 +60,11 @@ TEST(Overrun, RunLateDropsNoReleaseAndCountsEveryLateOne) {
   // virtual machine's host can stall the guest; seen once under a sanitizer
   // with another test on the second core), so their count is printed, not
   // asserted: timing is the machine's, the rule is the executive's.
-  std::printf("misses by cause: long step %llu, preempted %llu, late wake-up %llu\n",
+  std::printf("misses by cause: long step %llu, preempted %llu, late wake-up %llu, backlog %llu\n",
               static_cast<unsigned long long>(s.misses_by(hsim::rt::MissCause::kLongStep)),
               static_cast<unsigned long long>(s.misses_by(hsim::rt::MissCause::kPreempted)),
-              static_cast<unsigned long long>(s.misses_by(hsim::rt::MissCause::kLateWakeup)));
+              static_cast<unsigned long long>(s.misses_by(hsim::rt::MissCause::kLateWakeup)),
+              static_cast<unsigned long long>(s.misses_by(hsim::rt::MissCause::kBacklog)));
   // Each miss is logged in full (up to kMissLogSize): the overrunning jobs
   // (release % 10 == 5, tick = release here) are among them, with their
   // own CPU time over the period and the cause long step.
@@ -76,7 +77,17 @@ TEST(Overrun, RunLateDropsNoReleaseAndCountsEveryLateOne) {
         r.wakeup_late_ns >= r.cpu_ns && r.wakeup_late_ns >= r.preempted_ns ? hsim::rt::MissCause::kLateWakeup
         : r.preempted_ns > r.cpu_ns                                        ? hsim::rt::MissCause::kPreempted
                                                                            : hsim::rt::MissCause::kLongStep;
-    EXPECT_EQ(r.cause, largest) << "tick " << r.tick << ": the cause is the largest part of the response";
+    if (largest == hsim::rt::MissCause::kLateWakeup) {
+      // A late start is the task's own backlog when its previous job ran into
+      // this release: always so for the release right after a burning one
+      // (due at 6 ms, the burn of 3.5 ms began at 5 ms).
+      EXPECT_TRUE(r.cause == hsim::rt::MissCause::kLateWakeup || r.cause == hsim::rt::MissCause::kBacklog) << r.tick;
+      if (r.tick % 10 == 6) {
+        EXPECT_EQ(r.cause, hsim::rt::MissCause::kBacklog) << "tick " << r.tick << " waited for the burning job";
+      }
+    } else {
+      EXPECT_EQ(r.cause, largest) << "tick " << r.tick << ": the cause is the largest part of the response";
+    }
     if (r.cause != hsim::rt::MissCause::kLongStep) continue;
     ++long_steps;
     EXPECT_EQ(r.tick % 10, 5u) << "a long step is one of the burning releases";

@@ -16,3 +16,7 @@ set_tests_properties(sim.human_takes_over_through_udp PROPERTIES LABELS integrat
 add_test(NAME sim.behaviour_unchanged
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_behaviour.py $<TARGET_FILE:hsim>)
 set_tests_properties(sim.behaviour_unchanged PROPERTIES LABELS integration TIMEOUT 600)
+# SIGKILL, SIGTERM, SIGINT and a model's NaN: what each leaves in the report (test build's --test-fault).
+add_test(NAME sim.nothing_lost
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_nothing_lost.py $<TARGET_FILE:hsim>)
+set_tests_properties(sim.nothing_lost PROPERTIES LABELS integration TIMEOUT 300 RUN_SERIAL TRUE)

@@ -58,7 +58,8 @@ def executive_schedule(exec_json):
 def filtered_summary(s):
     s = dict(s)
     # "place": where and when the visual systems put the scenario, not what it simulates.
-    for k in ("cpu", "report_dir", "scenario_file", "latency", "place"):
+    # "run": when the run began and ended on the wall clock, and what ended it (added after the recording).
+    for k in ("cpu", "report_dir", "scenario_file", "latency", "place", "run"):
         s.pop(k, None)
     s["executive"] = executive_schedule(s["executive"])
     # Counters of datagrams refused from strangers (added after the recording; 0 on the virtual clock).

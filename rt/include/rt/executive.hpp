@@ -122,7 +122,8 @@ class Executive {
   bool run_virtual(std::uint64_t ticks);
   bool run_real(std::uint64_t ticks);
   static void* thread_main(void* arg);
-  void job(std::size_t i, std::uint64_t k, Nanos release, Nanos wake);
+  // `backlog`: the task's previous job ended after this release.
+  void job(std::size_t i, std::uint64_t k, Nanos release, Nanos wake, bool backlog);
 
   std::vector<TaskSpec> table_;
   std::vector<Task*> tasks_;

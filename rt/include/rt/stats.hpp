@@ -36,6 +36,7 @@ enum class MissCause : std::uint8_t {
   kLateWakeup,   // the release itself woke up late (scheduler/kernel latency)
   kLongStep,     // the job used more CPU than its deadline allows
   kPreempted,    // wall time far above CPU time: another thread or the host ran
+  kBacklog,      // started late because this task's previous job was still running into its release
   kCount
 };
 

@@ -3,6 +3,12 @@
 // Ring (never blocking; a full ring drops the row and counts it) and a
 // non-real-time writer thread drains the ring into a CSV file. Stopping
 // flushes everything that was pushed, so an interrupted run keeps its data.
+//
+// A process killed with SIGKILL keeps what the writer had flushed: it wakes
+// every 20 ms, writes at most kRowsPerFlush whole rows into a buffer larger
+// than they can fill (so stdio never writes part of a line by itself) and
+// hands them to the kernel in one write: the file on disk ends on a whole
+// row, at most one wake-up (plus any backlog) behind the simulation.
 #include <atomic>
 #include <cstdio>
 #include <string>
@@ -28,6 +34,7 @@ class Recorder {
   std::string start(const std::string& csv_path) {
     file_ = std::fopen(csv_path.c_str(), "w");
     if (file_ == nullptr) return "cannot open " + csv_path;
+    std::setvbuf(file_, nullptr, _IOFBF, kBufferBytes);
     std::fprintf(file_, "%s\n", Row::csv_header());
     running_.store(true, std::memory_order_release);
     writer_ = std::thread([this] { drain_loop(); });
@@ -48,19 +55,31 @@ class Recorder {
   std::uint64_t dropped() const noexcept { return ring_.overflows(); }
   std::uint64_t written() const noexcept { return written_.load(std::memory_order_relaxed); }
 
+  // A row of CSV is well under 1 KiB; the buffer holds kRowsPerFlush of them.
+  static constexpr std::size_t kRowsPerFlush = 1024;
+  static constexpr std::size_t kBufferBytes = 2 * 1024 * 1024;
+
  private:
-  void drain() {
+  // Up to `max_rows` rows, then one fflush; true if the ring may hold more.
+  bool drain(std::size_t max_rows) {
     Row r;
-    while (ring_.pop(r)) {
+    std::size_t n = 0;
+    while (n < max_rows && ring_.pop(r)) {
       r.write_csv(file_);
       std::fputc('\n', file_);
-      written_.fetch_add(1, std::memory_order_relaxed);
+      ++n;
+    }
+    std::fflush(file_);
+    written_.fetch_add(n, std::memory_order_relaxed);
+    return n == max_rows;
+  }
+  void drain() {
+    while (drain(kRowsPerFlush)) {
     }
   }
   void drain_loop() {
     while (running_.load(std::memory_order_acquire)) {
       drain();
-      std::fflush(file_);
       rt::sleep_until(rt::monotonic_now() + 20'000'000);
     }
   }

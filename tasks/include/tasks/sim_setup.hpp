@@ -18,6 +18,7 @@
 #include "rt/latest.hpp"
 #include "ship/sea.hpp"
 #include "ship/ship_model.hpp"
+#include "tasks/test_faults.hpp"
 
 namespace hsim::tasks {
 
@@ -56,6 +57,8 @@ struct SimSetup {
   std::optional<config::MotionConfig> motion;
   std::optional<config::LoadingConfig> loading;
   bool rig_links = false;
+  // Faults injected by a test build (tasks/test_faults.hpp); none otherwise.
+  TestFaults test_faults;
 };
 
 }  // namespace hsim::tasks

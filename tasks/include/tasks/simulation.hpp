@@ -24,6 +24,7 @@
 #include "tasks/sas_task.hpp"
 #include "tasks/schedule.hpp"
 #include "tasks/sim_setup.hpp"
+#include "tasks/test_faults.hpp"
 #include "tasks/visual_task.hpp"
 
 namespace hsim::tasks {
@@ -78,6 +79,8 @@ class Simulation {
   }
 
  private:
+  rt::Task* task_of(TaskId id) const noexcept;
+
   SimSetup setup_;
   heli::Model heli_;
   heli::TrimResult trim_;
@@ -92,6 +95,8 @@ class Simulation {
   std::unique_ptr<VisualTask> visual_;
   std::unique_ptr<MotionTask> motion_;
   std::unique_ptr<LoadingTask> loading_;
+  // A test build's overrun storms (tasks/test_faults.hpp), by task id.
+  std::array<std::unique_ptr<StormTask>, kTaskCount> storms_{};
 };
 
 }  // namespace hsim::tasks
