@@ -74,6 +74,13 @@ void add_rig_sections(nlohmann::json& j, const tasks::Simulation& sim) {
                    {"rejected_datagrams", r.rejected_datagrams},
                    {"steps_without_fresh_state", r.stale_steps},
                    {"watchdog_parks", r.watchdog_parks},
+                   // What the platform answered ([motion.output] status_timeout_ms).
+                   {"platform",
+                    {{"statuses", r.platform_statuses},
+                     {"silent", r.platform_silent},
+                     {"mode", r.platform_mode},
+                     {"silent_faults", r.platform_silent_faults},
+                     {"last_silent_s", r.platform_silent_s}}},
                    {"limited_steps", r.limited_steps},
                    {"engaged_s", r.engaged_s},
                    {"max_actuator_speed_mps", r.max_speed_mps},
@@ -89,6 +96,7 @@ void add_rig_sections(nlohmann::json& j, const tasks::Simulation& sim) {
                     {"send_errors", r.send_errors},
                     {"reports", r.reports},
                     {"rejected_datagrams", r.rejected_datagrams},
+                    {"rejected_reports", r.rejected_reports},
                     {"link_fresh", r.link_fresh},
                     {"loader_status", r.loader_status},
                     {"stale_transitions", r.stale_transitions},
@@ -416,17 +424,19 @@ void print_run_summary(std::ostream& os, const nlohmann::json& s, const rt::Exec
   if (s.contains("motion")) {
     const auto& mo = s["motion"];
     os << fmt::format("motion platform: {} (last park: {}), {} frames sent, {} send errors, {} watchdog parks, {:.1f} s engaged, "
-                      "{} datagrams rejected\n",
+                      "{} datagrams rejected, {} status datagrams, {} silent-platform faults\n",
                       mo["state"].get<std::string>(), mo["park_reason"].get<std::string>(), mo["frames_sent"].get<std::uint64_t>(),
                       mo["send_errors"].get<std::uint64_t>(), mo["watchdog_parks"].get<std::uint64_t>(),
-                      mo["engaged_s"].get<double>(), mo["rejected_datagrams"].get<std::uint64_t>());
+                      mo["engaged_s"].get<double>(), mo["rejected_datagrams"].get<std::uint64_t>(),
+                      mo["platform"]["statuses"].get<std::uint64_t>(), mo["platform"]["silent_faults"].get<std::uint64_t>());
   }
   if (s.contains("loading")) {
     const auto& lo = s["loading"];
-    os << fmt::format("control loader: {} commands, {} reports, link {}, {} stale transitions, {} datagrams rejected\n",
+    os << fmt::format("control loader: {} commands, {} reports ({} not flown: NaN), link {}, {} stale transitions, "
+                      "{} datagrams rejected\n",
                       lo["commands_sent"].get<std::uint64_t>(), lo["reports"].get<std::uint64_t>(),
-                      lo["link_fresh"].get<bool>() ? "fresh" : "lost", lo["stale_transitions"].get<std::uint64_t>(),
-                      lo["rejected_datagrams"].get<std::uint64_t>());
+                      lo["rejected_reports"].get<std::uint64_t>(), lo["link_fresh"].get<bool>() ? "fresh" : "lost",
+                      lo["stale_transitions"].get<std::uint64_t>(), lo["rejected_datagrams"].get<std::uint64_t>());
   }
 }
 

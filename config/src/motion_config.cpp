@@ -130,6 +130,10 @@ MotionConfig read_motion(const Section& m) {
     if (out.kind == "frame" && out.frame_format.empty()) o->fail("frame_format", "required when kind = \"frame\"");
     out.pose_range_m = o->number_or("pose_range_m", out.pose_range_m, Range::positive());
     out.pose_range_rad = deg_to_rad(o->number_or("pose_range_deg", units::rad_to_deg(out.pose_range_rad), Range::positive()));
+    out.status_timeout_ms = o->number_or("status_timeout_ms", out.status_timeout_ms, Range::closed(0.0, 10000.0));
+    if (out.kind == "frame" && out.status_timeout_ms > 0.0) {
+      o->fail("status_timeout_ms", "a generic frame platform sends no HSMO status; only kind = \"hsmo\" can have one");
+    }
   }
   if (const auto err = motion::validate(p)) m.fail_here(err->text());
   return c;

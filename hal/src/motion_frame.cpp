@@ -189,4 +189,31 @@ bool decode(std::span<const std::uint8_t> in, MotionDatagram& d) noexcept {
   return true;
 }
 
+std::size_t encode(const PlatformStatus& st, std::span<std::uint8_t> out) noexcept {
+  if (out.size() < PlatformStatus::kSize) return 0;
+  std::uint8_t* p = out.data();
+  std::memcpy(p, "HSMO", 4);
+  wire::put_u16(p + 4, MotionDatagram::kVersion);
+  p[6] = 2;
+  p[7] = static_cast<std::uint8_t>(st.mode);
+  wire::put_u32(p + 8, st.seq);
+  wire::put_i64(p + 12, st.platform_time_ns);
+  wire::put_u32(p + 20, st.command_seq);
+  for (std::size_t i = 0; i < 6; ++i) wire::put_f32(p + 24 + 4 * i, st.length_m[i]);
+  return PlatformStatus::kSize;
+}
+
+bool decode(std::span<const std::uint8_t> in, PlatformStatus& st) noexcept {
+  if (in.size() < PlatformStatus::kSize) return false;
+  const std::uint8_t* p = in.data();
+  if (std::memcmp(p, "HSMO", 4) != 0 || wire::get_u16(p + 4) != MotionDatagram::kVersion || p[6] != 2) return false;
+  if (p[7] > static_cast<std::uint8_t>(PlatformMode::kFault)) return false;
+  st.mode = static_cast<PlatformMode>(p[7]);
+  st.seq = wire::get_u32(p + 8);
+  st.platform_time_ns = wire::get_i64(p + 12);
+  st.command_seq = wire::get_u32(p + 20);
+  for (std::size_t i = 0; i < 6; ++i) st.length_m[i] = wire::get_f32(p + 24 + 4 * i);
+  return true;
+}
+
 }  // namespace hsim::hal

@@ -22,10 +22,21 @@ std::string MotionSender::open(const MotionSenderConfig& c) {
 }
 
 bool MotionSender::step(const MotionSample& s, std::int64_t now_ns) noexcept {
-  // Nothing is read from the platform; what arrives is drained so that the
-  // socket never holds it, and counted (from elsewhere: rejected()).
-  std::array<std::uint8_t, 64> scratch{};
-  for (int i = 0; i < UdpEndpoint::kMaxReadsPerCall && sock_.receive(scratch) > 0; ++i) ++ignored_;
+  // What the platform sends: its status datagrams; anything else from it is
+  // drained and counted (from elsewhere: rejected()).
+  std::array<std::uint8_t, 64> in{};
+  for (int i = 0; i < UdpEndpoint::kMaxReadsPerCall; ++i) {
+    const long n = sock_.receive(in);
+    if (n <= 0) break;
+    PlatformStatus st;
+    if (decode(std::span<const std::uint8_t>(in.data(), static_cast<std::size_t>(n)), st)) {
+      status_ = st;
+      ++statuses_;
+      last_heard_ns_ = now_ns;
+    } else {
+      ++ignored_;
+    }
+  }
   // Decimation: an output rate at or above the task rate sends every step.
   phase_ += std::min(1.0, c_.rate_hz / c_.task_rate_hz);
   if (phase_ < 1.0 - 1e-9) return false;
@@ -52,10 +63,16 @@ bool MotionSender::step(const MotionSample& s, std::int64_t now_ns) noexcept {
   }
   if (sock_.send(std::span<const std::uint8_t>(buf_.data(), n))) {
     ++sent_;
+    if (last_heard_ns_ == 0) last_heard_ns_ = now_ns;  // the platform's silence counts from the first send
     return true;
   }
   ++errors_;
   return false;
+}
+
+bool MotionSender::platform_silent(std::int64_t now_ns) const noexcept {
+  return c_.status_timeout_ms > 0.0 && last_heard_ns_ != 0 &&
+         static_cast<double>(now_ns - last_heard_ns_) > c_.status_timeout_ms * 1e6;
 }
 
 std::string LoaderHostLink::open(const std::string& host, std::uint16_t port, const std::string& bind_address) {
@@ -81,10 +98,10 @@ const LoaderInceptorSample& LoaderHostLink::poll(std::int64_t now_ns) noexcept {
     LoaderReport r;
     if (!decode(std::span<const std::uint8_t>(buf_.data(), static_cast<std::size_t>(n)), r)) continue;
     if (!monitor_.accept(r.seq, now_ns)) continue;
-    for (std::size_t i = 0; i < kLoaderAxes; ++i) {
-      sample_.position_m[i] = r.axis[i].position_m;
-      sample_.force_N[i] = r.axis[i].force_N;
-      sample_.trim_m[i] = r.axis[i].trim_m;
+    for (std::size_t a = 0; a < kLoaderAxes; ++a) {
+      sample_.position_m[a] = r.axis[a].position_m;
+      sample_.force_N[a] = r.axis[a].force_N;
+      sample_.trim_m[a] = r.axis[a].trim_m;
     }
     sample_.buttons = r.buttons;
     sample_.loader_status = r.status;

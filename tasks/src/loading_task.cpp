@@ -83,6 +83,7 @@ void LoadingTask::step(const rt::TickContext& ctx) noexcept {
   hub_.set_connected(0, r.link_open, now);  // a link that is open but silent goes stale
   source_.poll(out, now);
   hub_.merge(0, out, now);
+  hub_.set_rejected_total(source_.counters().rejected());  // reports with NaN positions
   hub_.update(now);
   // An axis flies only once the loader has brought its stick to the spring
   // centre (within 2% of its travel): until then it reads as waiting, so
@@ -102,6 +103,7 @@ void LoadingTask::step(const rt::TickContext& ctx) noexcept {
   ++r.steps;
   r.reports = source_.reports();
   r.rejected_datagrams = source_.link().rejected();
+  r.rejected_reports = source_.counters().rejected();
   const hal::LoaderInceptorSample& l = source_.last();
   r.link_fresh = !l.stale;
   r.loader_status = l.loader_status;

@@ -49,6 +49,7 @@ MotionTask::MotionTask(const config::MotionConfig& c, double tick_s, bool open_l
   sc.max_length_m = c.params.geometry.max_length_m;
   sc.pose_range_m = c.output.pose_range_m;
   sc.pose_range_rad = c.output.pose_range_rad;
+  sc.status_timeout_ms = c.output.status_timeout_ms;
   if (std::string e = sender_.open(sc); !e.empty()) {
     throw std::runtime_error(fmt::format("motion output to {}:{}: {}", sc.host, sc.port, e));
   }
@@ -74,6 +75,18 @@ const motion::MotionOutput& MotionTask::run(bool quit, std::int64_t now_ns) noex
   in.command.power = true;
   in.command.engage = cfg_.engage_at_start && !quit;
   in.command.quit = quit;
+  // A platform that stopped answering while driven: park it (it may still
+  // listen) and latch the fault; an operator resets it.
+  const motion::SafetyState now_state = drive_.output().state;
+  const bool driven = now_state == motion::SafetyState::kEngaging || now_state == motion::SafetyState::kEngaged;
+  const bool silent = report_.link_open && sender_.platform_silent(now_ns);
+  if (silent && driven) {
+    in.command.fault = true;
+    if (!report_.platform_silent) {
+      ++report_.platform_silent_faults;
+      report_.platform_silent_s = static_cast<double>(report_.steps) * period_s_;
+    }
+  }
   const motion::SafetyState before = drive_.output().state;
   const motion::MotionOutput& o = drive_.step(in, period_s_);
 
@@ -92,6 +105,9 @@ const motion::MotionOutput& MotionTask::run(bool quit, std::int64_t now_ns) noex
   r.frames_sent = sender_.sent();
   r.send_errors = sender_.send_errors();
   r.rejected_datagrams = sender_.rejected();
+  r.platform_statuses = sender_.statuses();
+  r.platform_silent = silent;
+  r.platform_mode = static_cast<std::uint8_t>(sender_.last_status().mode);
   const double t_s = static_cast<double>(r.steps) * period_s_;
   if (in.fresh_state) r.last_fresh_s = t_s;
   else ++r.stale_steps;

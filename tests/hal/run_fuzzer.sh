@@ -46,7 +46,8 @@ case "$name" in
                    head -c 88 /dev/zero >> "$work/corpus_$name/seed1"
                    printf 'HSCL\x01\x00\x03\x00\x01\x00\x00\x00' > "$work/corpus_$name/seed2"
                    head -c 8 /dev/zero >> "$work/corpus_$name/seed2" ;;
-  motion_datagram) { printf 'HSMO\x01\x00\x01\x03\x07\x00\x00\x00'; head -c 56 /dev/zero; } > "$work/corpus_$name/seed1" ;;
+  motion_datagram) { printf 'HSMO\x01\x00\x01\x03\x07\x00\x00\x00'; head -c 56 /dev/zero; } > "$work/corpus_$name/seed1"
+                   { printf 'HSMO\x01\x00\x02\x01\x07\x00\x00\x00'; head -c 36 /dev/zero; } > "$work/corpus_$name/seed2" ;;
   hsim_visual) { printf 'HSVF\x02\x00\xb0\x02'; head -c 680 /dev/zero; } > "$work/corpus_$name/seed1"
                { printf '\x00\x00\x00\x18'; head -c 404 /dev/zero; } > "$work/corpus_$name/seed2" ;;
   toml_visual) cp "$src/config/rig/flightgear.toml" "$work/corpus_$name/seed1"

@@ -4,8 +4,10 @@
 
 #include <arpa/inet.h>
 #include <sys/socket.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "hal/loading_protocol.hpp"
 #include "hal/motion_frame.hpp"
@@ -67,6 +69,35 @@ TEST(MotionDatagram, RoundTrip) {
   EXPECT_EQ(e.length_m, d.length_m);
   buf[4] = 2;  // other version: refused
   EXPECT_FALSE(decode(buf, e));
+}
+
+TEST(PlatformStatus, RoundTripAndRefusals) {
+  PlatformStatus st;
+  st.mode = PlatformMode::kParking;
+  st.seq = 77;
+  st.platform_time_ns = 987654321012;
+  st.command_seq = 0xCAFEF00D;
+  st.length_m = {0.58f, 0.59f, 0.6f, 0.61f, 0.62f, 0.63f};
+  std::array<std::uint8_t, PlatformStatus::kSize> buf{};
+  ASSERT_EQ(encode(st, buf), PlatformStatus::kSize);
+  EXPECT_EQ(std::memcmp(buf.data(), "HSMO", 4), 0);
+  EXPECT_EQ(buf[6], 2) << "type 2 = status";
+  PlatformStatus e;
+  ASSERT_TRUE(decode(buf, e));
+  EXPECT_EQ(e.mode, PlatformMode::kParking);
+  EXPECT_EQ(e.seq, 77u);
+  EXPECT_EQ(e.platform_time_ns, st.platform_time_ns);
+  EXPECT_EQ(e.command_seq, st.command_seq);
+  EXPECT_EQ(e.length_m, st.length_m);
+  MotionDatagram d;
+  EXPECT_FALSE(decode(buf, d)) << "a status is not a command";
+  buf[7] = 4;  // no such mode
+  EXPECT_FALSE(decode(buf, e));
+  buf[7] = 1;
+  EXPECT_FALSE(decode(std::span<const std::uint8_t>(buf.data(), PlatformStatus::kSize - 1), e)) << "short";
+  std::array<std::uint8_t, MotionDatagram::kSize> cmd{};
+  ASSERT_EQ(encode(MotionDatagram{}, cmd), MotionDatagram::kSize);
+  EXPECT_FALSE(decode(cmd, e)) << "a command is not a status";
 }
 
 TEST(LoaderProtocol, CommandReportHeartbeatRoundTrip) {
@@ -343,6 +374,54 @@ TEST(PeerRule, TheMotionLinkCountsWhatStrangersSend) {
   for (int k = 0; k < 2000 && s.rejected() + s.ignored() < 4; ++k) s.step(m, k);
   EXPECT_EQ(s.rejected(), 3u);
   EXPECT_EQ(s.ignored(), 1u) << "the platform's own datagram is drained, not counted as a stranger's";
+}
+
+// The platform answers each command with a status; the host takes them
+// from the platform only and calls the platform silent once none came for
+// status_timeout_ms (counted from the first send when none ever came).
+TEST(MotionSender, APlatformThatStopsAnsweringIsSilentAfterTheTimeout) {
+  UdpEndpoint platform, stranger;
+  ASSERT_EQ(platform.open("127.0.0.1", 0), "");
+  ASSERT_EQ(stranger.open("127.0.0.2", 0), "");
+  MotionSenderConfig c;
+  c.port = platform.local_port();
+  c.rate_hz = 1000.0;  // every step
+  c.status_timeout_ms = 100.0;
+  MotionSender s;
+  ASSERT_EQ(s.open(c), "");
+  sockaddr_in host{};
+  socklen_t len = sizeof host;
+  ASSERT_EQ(::getsockname(s.fd(), reinterpret_cast<sockaddr*>(&host), &len), 0);
+  MotionSample m;
+  m.output_enabled = true;
+  constexpr std::int64_t kMs = 1'000'000;
+  std::int64_t t = 1'000 * kMs;
+  ASSERT_TRUE(s.step(m, t));
+  EXPECT_FALSE(s.platform_silent(t + 100 * kMs)) << "not before the timeout";
+  EXPECT_TRUE(s.platform_silent(t + 101 * kMs)) << "a platform that never answered is silent after the timeout";
+  std::array<std::uint8_t, PlatformStatus::kSize> out{};
+  PlatformStatus st;
+  st.mode = PlatformMode::kFollowing;
+  st.seq = 1;
+  ASSERT_EQ(encode(st, out), PlatformStatus::kSize);
+  ASSERT_TRUE(stranger.send_to(out, host));  // a stranger's status does not count
+  ASSERT_TRUE(platform.send_to(out, host));
+  for (int i = 0; i < 2000 && s.statuses() + s.rejected() < 2; ++i) {
+    t += kMs;
+    s.step(m, t);
+    if (s.statuses() + s.rejected() < 2) ::usleep(100);
+  }
+  EXPECT_EQ(s.statuses(), 1u);
+  EXPECT_EQ(s.rejected(), 1u);
+  EXPECT_EQ(s.last_status().mode, PlatformMode::kFollowing);
+  const std::int64_t heard = t;
+  EXPECT_FALSE(s.platform_silent(heard + 100 * kMs));
+  EXPECT_TRUE(s.platform_silent(heard + 101 * kMs)) << "then silent again 100 ms after the newest status";
+  c.status_timeout_ms = 0.0;
+  MotionSender none;
+  ASSERT_EQ(none.open(c), "");
+  ASSERT_TRUE(none.step(m, t));
+  EXPECT_FALSE(none.platform_silent(t + 3'600'000 * kMs)) << "without a timeout nothing is expected";
 }
 
 TEST(PeerRule, ABindAddressMustReachThePeer) {

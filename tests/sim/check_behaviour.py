@@ -62,10 +62,11 @@ def filtered_summary(s):
     for k in ("cpu", "report_dir", "scenario_file", "latency", "place", "run"):
         s.pop(k, None)
     s["executive"] = executive_schedule(s["executive"])
-    # Counters of datagrams refused from strangers (added after the recording; 0 on the virtual clock).
+    # Counters of datagrams refused from strangers and what the platform answered (added after the
+    # recording; nothing is received on the virtual clock).
     for link in ("motion", "loading"):
         if link in s:
-            s[link] = {k: v for k, v in s[link].items() if k != "rejected_datagrams"}
+            s[link] = {k: v for k, v in s[link].items() if k not in ("rejected_datagrams", "platform", "rejected_reports")}
     return json.dumps(s, sort_keys=True, separators=(",", ":"))
 
 

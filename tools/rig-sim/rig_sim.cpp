@@ -9,7 +9,12 @@
 // Loader: receives HSCL commands (docs/control-loading.md), renders the feel
 // with models/loading, answers with reports; on link loss holds, then goes
 // passive.
-// Log: JSON lines (start, events, 100 Hz samples, summary) for tests.
+// Motion status: every command datagram taken is answered with an HSMO
+// status (docs/motion-output.md, section 3) to where it came from.
+// Faults on request (--control-port, loopback): text datagrams
+// "motion-silent S" (no status for S seconds), "loader-silent S" (no loader
+// report for S seconds), "loader-nan" (the next report's positions are NaN).
+// Log: JSON lines (start, events, faults, 100 Hz samples, summary) for tests.
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
@@ -87,6 +92,10 @@ int main(int argc, char** argv) {
   app.add_option("--duration-s", duration_s, "stop after this long (0 = until SIGINT/SIGTERM)");
   app.add_option("--loss-policy", policy, "loader link loss: hold-then-passive or passive");
   app.add_option("--hold-s", hold_s, "loader: hold time before going passive");
+  int control_port = -1;
+  app.add_option("--control-port", control_port,
+                 "UDP port on 127.0.0.1 for fault requests: motion-silent S, loader-silent S, loader-nan "
+                 "(0 = any free port, logged in the start line; default: none)");
   // A pilot's hand on the loaded controls (to exercise the host's inceptor path).
   std::vector<double> pilot_force{0.0, 0.0, 0.0, 0.0};
   double pilot_from_s = 0.0;
@@ -142,6 +151,13 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "rig-sim: note: bound to %s but no --host given: only loopback sources are taken "
                          "(give --host with the address hsim runs on)\n", bind.c_str());
   }
+  hsim::hal::UdpEndpoint control_sock;
+  if (control_port >= 0) {
+    if (std::string e = control_sock.open("127.0.0.1", static_cast<std::uint16_t>(control_port)); !e.empty()) {
+      std::fprintf(stderr, "rig-sim: control: %s\n", e.c_str());
+      return 2;
+    }
+  }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
 
@@ -168,9 +184,15 @@ int main(int argc, char** argv) {
   std::uint32_t loader_ack = 0, report_seq = 0;
   std::int64_t loader_lost_ns = 0, last_report_ns = 0, loader_first_ns = 0;
 
-  line(fmt::format(R"({{"type":"start","t_ns":{},"motion_port":{},"loader_port":{},"min_length_m":{:.7f},"max_length_m":{:.7f},"v_max_mps":{},"a_max_mps2":{},"park_length_m":{:.7f},"timeout_ms":{},"rate_hz":{}}})",
-                   now_ns(), motion_sock.local_port(), loader_sock.local_port(), lim.lo, lim.hi, lim.v_max, lim.a_max,
-                   park[0], timeout_ms, rate_hz));
+  line(fmt::format(R"({{"type":"start","t_ns":{},"motion_port":{},"loader_port":{},"control_port":{},"min_length_m":{:.7f},"max_length_m":{:.7f},"v_max_mps":{},"a_max_mps2":{},"park_length_m":{:.7f},"timeout_ms":{},"rate_hz":{}}})",
+                   now_ns(), motion_sock.local_port(), loader_sock.local_port(),
+                   control_sock.fd() >= 0 ? static_cast<int>(control_sock.local_port()) : -1, lim.lo, lim.hi, lim.v_max,
+                   lim.a_max, park[0], timeout_ms, rate_hz));
+  // Faults requested on the control port.
+  std::int64_t motion_silent_until = 0, loader_silent_until = 0;
+  bool loader_nan_next = false;
+  std::uint32_t status_seq = 0;
+  std::uint64_t statuses_sent = 0;
 
   RigMode mode = RigMode::kIdle;
   int host_state = -1;  // safety state the host reports in its datagrams
@@ -192,14 +214,43 @@ int main(int argc, char** argv) {
     next += static_cast<std::int64_t>(dt * 1e9);
     sleep_until(next);
     const std::int64_t t = now_ns();
-    // Motion link.
+    // Fault requests.
     for (;;) {
-      const long n = motion_sock.receive(buf);
+      const long n = control_sock.fd() >= 0 ? control_sock.receive(buf) : 0;
+      if (n <= 0) break;
+      const std::string req(reinterpret_cast<const char*>(buf.data()), static_cast<std::size_t>(n));
+      double secs = 0.0;
+      std::string fault;
+      if (std::sscanf(req.c_str(), "motion-silent %lf", &secs) == 1 && secs > 0) {
+        motion_silent_until = t + static_cast<std::int64_t>(secs * 1e9);
+        fault = "motion-silent";
+      } else if (std::sscanf(req.c_str(), "loader-silent %lf", &secs) == 1 && secs > 0) {
+        loader_silent_until = t + static_cast<std::int64_t>(secs * 1e9);
+        fault = "loader-silent";
+      } else if (req.rfind("loader-nan", 0) == 0) {
+        loader_nan_next = true;
+        fault = "loader-nan";
+      } else {
+        line(fmt::format(R"({{"type":"fault","t_ns":{},"fault":"unknown","request_bytes":{}}})", t, n));
+        continue;
+      }
+      line(fmt::format(R"({{"type":"fault","t_ns":{},"fault":"{}","duration_s":{}}})", t, fault, secs));
+    }
+    // Motion link.
+    bool answer = false;
+    sockaddr_in motion_host{};
+    std::uint32_t command_seq = 0;
+    for (;;) {
+      sockaddr_in from{};
+      const long n = motion_sock.receive(buf, &from);
       if (n <= 0) break;
       hsim::hal::MotionDatagram d;
       if (!hsim::hal::decode(std::span<const std::uint8_t>(buf.data(), static_cast<std::size_t>(n)), d)) continue;
       if (!motion_link.accept(d.seq, t)) continue;
       ++datagrams;
+      answer = true;
+      motion_host = from;
+      command_seq = d.seq;
       const auto hs = static_cast<hsim::motion::SafetyState>(d.state);
       if (static_cast<int>(d.state) != host_state) {
         host_state = d.state;
@@ -232,6 +283,19 @@ int main(int argc, char** argv) {
     if (mode == RigMode::kParking || mode == RigMode::kIdle || mode == RigMode::kParked) target = park;
 
     const hsim::motion::Lengths& l = shaper.step(target, lim, dt);
+    if (answer && t >= motion_silent_until) {
+      hsim::hal::PlatformStatus st;
+      st.mode = mode == RigMode::kFollowing  ? hsim::hal::PlatformMode::kFollowing
+                : mode == RigMode::kParking ? hsim::hal::PlatformMode::kParking
+                                            : hsim::hal::PlatformMode::kParked;
+      st.seq = ++status_seq;
+      st.platform_time_ns = t;
+      st.command_seq = command_seq;
+      for (std::size_t i = 0; i < 6; ++i) st.length_m[i] = static_cast<float>(l[i]);
+      std::array<std::uint8_t, hsim::hal::PlatformStatus::kSize> out{};
+      hsim::hal::encode(st, out);
+      if (motion_sock.send_to(out, motion_host)) ++statuses_sent;
+    }
     for (std::size_t i = 0; i < 6; ++i) {
       const double v = (l[i] - prev[i]) / dt;
       const double a = (v - prev_v[i]) / dt;
@@ -302,7 +366,7 @@ int main(int argc, char** argv) {
       in.extra_force_N = loader_holding ? 0.0 : force_offset[i];
     }
     const auto& fo = feel.step(feel_in, dt);
-    if (loader_host_known && t - last_report_ns >= 20'000'000) {
+    if (loader_host_known && t - last_report_ns >= 20'000'000 && t >= loader_silent_until) {
       last_report_ns = t;
       hsim::hal::LoaderReport r;
       r.seq = ++report_seq;
@@ -311,7 +375,7 @@ int main(int argc, char** argv) {
       r.status = (loader_holding ? hsim::hal::kLoaderStatusHolding : 0u) | (loader_passive ? hsim::hal::kLoaderStatusPassive : 0u);
       r.buttons = pilot_on ? pilot_buttons : 0u;
       for (std::size_t i = 0; i < hsim::loading::kAxisCount; ++i) {
-        r.axis[i].position_m = static_cast<float>(fo[i].position_m);
+        r.axis[i].position_m = loader_nan_next ? std::nanf("") : static_cast<float>(fo[i].position_m);
         r.axis[i].velocity_mps = static_cast<float>(fo[i].velocity_mps);
         r.axis[i].force_N = static_cast<float>(feel_in[i].pilot_force_N);
         r.axis[i].trim_m = static_cast<float>(fo[i].trim_m);
@@ -319,6 +383,7 @@ int main(int argc, char** argv) {
       std::array<std::uint8_t, hsim::hal::LoaderReport::kSize> out{};
       hsim::hal::encode(r, out);
       loader_sock.send_to(out, loader_host);
+      loader_nan_next = false;
     }
 
     if (++k % std::max<std::int64_t>(1, static_cast<std::int64_t>(rate_hz / 100.0)) == 0) {
@@ -335,8 +400,8 @@ int main(int argc, char** argv) {
   }
   max_v = std::max(max_v, win_v);
   max_a = std::max(max_a, win_a);
-  line(fmt::format(R"({{"type":"summary","t_ns":{},"datagrams":{},"lost":{},"rejected":{},"motion_rejected_peer":{},"loader_rejected_peer":{},"out_of_stroke_commands":{},"parks":{},"max_v_mps":{:.6f},"max_a_mps2":{:.6f},"min_length_m":{:.7f},"max_length_m":{:.7f},"final_length_m":{},"mode":"{}"}})",
-                   now_ns(), datagrams, motion_link.lost(), motion_link.stale_rejected(), motion_sock.rejected(), loader_sock.rejected(), out_of_stroke_cmds, parks,
+  line(fmt::format(R"({{"type":"summary","t_ns":{},"datagrams":{},"statuses_sent":{},"lost":{},"rejected":{},"motion_rejected_peer":{},"loader_rejected_peer":{},"out_of_stroke_commands":{},"parks":{},"max_v_mps":{:.6f},"max_a_mps2":{:.6f},"min_length_m":{:.7f},"max_length_m":{:.7f},"final_length_m":{},"mode":"{}"}})",
+                   now_ns(), datagrams, statuses_sent, motion_link.lost(), motion_link.stale_rejected(), motion_sock.rejected(), loader_sock.rejected(), out_of_stroke_cmds, parks,
                    max_v, max_a, min_len, max_len, arr6(shaper.position()), name(mode)));
   if (log != stdout) std::fclose(log);
   return 0;

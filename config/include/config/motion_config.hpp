@@ -20,6 +20,9 @@ struct MotionOutputConfig {
   std::string frame_format;           // for kind = "frame" (hal::parse_frame_format grammar)
   double pose_range_m = 0.15;         // full scale of surge/sway/heave channels in a frame
   double pose_range_rad = 0.349;      // full scale of roll/pitch/yaw channels (20 deg)
+  // The platform answers with HSMO status datagrams; none for this long
+  // while the host drives it is a fault (park, latched). 0 = it sends none.
+  double status_timeout_ms = 0.0;
 };
 
 struct MotionConfig {

@@ -75,6 +75,25 @@ struct MotionDatagram {
 std::size_t encode(const MotionDatagram& d, std::span<std::uint8_t> out) noexcept;
 bool decode(std::span<const std::uint8_t> in, MotionDatagram& d) noexcept;
 
+// HSMO platform status, the platform's answer to the host, little-endian,
+// 48 bytes (docs/motion-output.md, section 3):
+//   0  char[4] "HSMO"       4  u16 version (1)     6  u8 type (2 = status)
+//   7  u8 platform mode (PlatformMode)              8  u32 seq (+1 per status)
+//   12 i64 platform clock ns (its own)             20 u32 seq of the newest command it took
+//   24 f32[6] actuator lengths it measures (m)
+enum class PlatformMode : std::uint8_t { kParked = 0, kFollowing = 1, kParking = 2, kFault = 3 };
+struct PlatformStatus {
+  static constexpr std::size_t kSize = 48;
+  PlatformMode mode = PlatformMode::kParked;
+  std::uint32_t seq = 0;
+  std::int64_t platform_time_ns = 0;
+  std::uint32_t command_seq = 0;
+  std::array<float, 6> length_m{};
+};
+std::size_t encode(const PlatformStatus& st, std::span<std::uint8_t> out) noexcept;
+// False for anything but a whole version-1 status (a mode out of range too).
+bool decode(std::span<const std::uint8_t> in, PlatformStatus& st) noexcept;
+
 // Little-endian helpers shared by the hal link codecs.
 namespace wire {
 void put_u16(std::uint8_t* p, std::uint16_t v) noexcept;

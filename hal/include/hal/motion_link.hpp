@@ -36,6 +36,10 @@ struct MotionSenderConfig {
   double task_rate_hz = 384.6;             // the rate send() is called at
   double min_length_m = 0.0, max_length_m = 1.0;  // stroke, for L1..L6 channels
   double pose_range_m = 0.15, pose_range_rad = 0.349;
+  // The platform answers with HSMO status datagrams (docs/motion-output.md,
+  // section 3) and is silent when none came for this long; 0: the platform
+  // sends none, nothing is expected.
+  double status_timeout_ms = 0.0;
 };
 
 class MotionSender {
@@ -48,9 +52,15 @@ class MotionSender {
   std::uint64_t sent() const noexcept { return sent_; }
   std::uint64_t send_errors() const noexcept { return errors_; }
   // Datagrams that arrived on the link's socket from anyone but the platform
-  // (read and dropped every step; the platform's protocol sends nothing back).
+  // (read and dropped every step).
   std::uint64_t rejected() const noexcept { return sock_.rejected(); }
-  std::uint64_t ignored() const noexcept { return ignored_; }  // from the platform itself
+  // From the platform: whatever is not a status (dropped), and its status datagrams.
+  std::uint64_t ignored() const noexcept { return ignored_; }
+  std::uint64_t statuses() const noexcept { return statuses_; }
+  const PlatformStatus& last_status() const noexcept { return status_; }
+  // The platform is silent: a status is expected (status_timeout_ms > 0) and
+  // none arrived for that long, counted from the first send if none ever did.
+  bool platform_silent(std::int64_t now_ns) const noexcept;
   int fd() const noexcept { return sock_.fd(); }
   std::size_t frame_size() const noexcept { return frame_size_; }
   const std::array<std::uint8_t, 256>& last_packet() const noexcept { return buf_; }
@@ -61,7 +71,9 @@ class MotionSender {
   UdpEndpoint sock_;
   double phase_ = 1.0;                     // output periods elapsed, send at >= 1
   std::uint32_t seq_ = 0;
-  std::uint64_t sent_ = 0, errors_ = 0, ignored_ = 0;
+  std::uint64_t sent_ = 0, errors_ = 0, ignored_ = 0, statuses_ = 0;
+  std::int64_t last_heard_ns_ = 0;        // newest status, or the first send before any
+  PlatformStatus status_{};
   std::size_t frame_size_ = 0;
   std::array<std::uint8_t, 256> buf_{};
 };

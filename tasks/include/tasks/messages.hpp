@@ -128,6 +128,12 @@ struct MotionReport {
   std::uint64_t rejected_datagrams = 0;  // arrived from anyone but the platform (hal/udp_peer_rule.hpp)
   std::uint64_t stale_steps = 0;         // steps without a fresh vehicle state
   std::uint64_t watchdog_parks = 0;      // parks the input watchdog started
+  // The platform's status datagrams ([motion.output] status_timeout_ms).
+  std::uint64_t platform_statuses = 0;   // received
+  bool platform_silent = false;          // none for the timeout (now)
+  std::uint8_t platform_mode = 0;        // hal::PlatformMode of the newest
+  std::uint64_t platform_silent_faults = 0;  // faults (park, latched) it caused
+  double platform_silent_s = -1.0;       // drive time of the last one (-1: none)
   std::uint64_t limited_steps = 0;       // steps on which a shaper limit was binding
   double engaged_s = 0.0;                // time spent Engaged
   double last_fresh_s = 0.0;             // drive time (steps x period) of the newest fresh state
@@ -147,6 +153,7 @@ struct LoadingReport {
   std::uint64_t send_errors = 0;
   std::uint64_t reports = 0;             // loader reports accepted
   std::uint64_t rejected_datagrams = 0;  // from anyone but the loader, dropped before decoding
+  std::uint64_t rejected_reports = 0;    // from the loader, not flown (NaN positions)
   std::uint64_t stale_transitions = 0;   // axes going stale (hub counters)
   bool link_fresh = false;               // a report within the link timeout
   std::uint32_t loader_status = 0;       // hal::kLoaderStatus* bits of the newest report
