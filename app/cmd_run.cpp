@@ -24,6 +24,7 @@
 #include "pilot/pilot.hpp"
 #include "run_report.hpp"
 #include "rt/executive.hpp"
+#include "run_events.hpp"
 #include "signals.hpp"
 #include "load_setup.hpp"
 #include "visual_setup.hpp"
@@ -77,7 +78,6 @@ struct Live {
 
 void live_status(const rt::Executive& ex, void* user) {
   auto* live = static_cast<Live*>(user);
-  if (live->inceptors != nullptr) live->inceptors->drain();
   if (live->dir != nullptr && ++live->calls % 5 == 0 && !live->progress_failed) {
     try {
       write_progress_summary(*live->dir, *live->setup, *live->sim, ex, *live->life);
@@ -201,6 +201,9 @@ void run(const Options& o) {
   if (!o.no_history) {
     if (std::string err = sim.start_recording(dir + "/history.csv"); !err.empty()) throw std::runtime_error(err);
   }
+  // What happens on the real clock, and when (run_events.hpp).
+  std::unique_ptr<RunEventLog> events;
+  if (!fast) events = std::make_unique<RunEventLog>(dir + "/events.jsonl", sim, ex, inceptors.get());
   const auto ticks = static_cast<std::uint64_t>(std::ceil((setup.sim.scenario.duration_s + 1.0) / setup.sim.dt_s));
   bool ok = false;
   RunCpu cpu;
@@ -215,6 +218,7 @@ void run(const Options& o) {
     // hears nothing more parks by itself after its heartbeat timeout.
     if (setup.sim.motion) sim.park_motion(setup.sim.motion->params.safety.park_time_s + 2.0);
   }
+  if (events) events->stop();
   cpu.sim_s = static_cast<double>(ex.ticks_done()) * setup.sim.dt_s;
   sim.stop_recording();
   if (isatty(STDERR_FILENO) != 0 && !fast) std::fprintf(stderr, "\r%120s\r", "");
@@ -227,6 +231,7 @@ void run(const Options& o) {
   life.ended_by = sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : sim.mission().finished ? "mission" : "duration";
   nlohmann::json extra = nlohmann::json::object();
   if (inceptors) extra["inceptors"] = inceptors->report(sim);
+  if (events) extra["events"] = {{"file", "events.jsonl"}, {"lines", events->lines()}};
   const nlohmann::json summary =
       write_run_report(dir, setup, sim, ex, life, !o.no_plots && !o.no_history, cpu, extra);
   if (o.json) {

@@ -64,9 +64,25 @@ InceptorRun::InceptorRun(const hal::RigSpec& rig, int priority, int cpu) {
 
 InceptorRun::~InceptorRun() { stop(); }
 
-void InceptorRun::drain() {
+std::size_t InceptorRun::drain() {
   hal::InceptorEvent e;
-  while (io_->pop_event(e)) events_.push_back(e);
+  std::size_t n = 0;
+  for (; io_->pop_event(e); ++n) events_.push_back(e);
+  return n;
+}
+
+nlohmann::json InceptorRun::event_json(const hal::InceptorEvent& e, const tasks::Simulation& sim) const {
+  const hal::RigSpec& rig = io_->rig();
+  const double t = sim.sim_time_of(e.t_ns);
+  const bool axis = e.channel < hal::kAxisCount;
+  return {{"sim_time_s", std::isfinite(t) ? nlohmann::json(t) : nlohmann::json(nullptr)},
+          {"monotonic_s", static_cast<double>(e.t_ns) * 1e-9},
+          {"kind", kind_name(e.kind)},
+          {"consequence", consequence(e.kind)},
+          {"device", e.device < rig.devices.size() ? rig.devices[e.device].name : std::string("-")},
+          {"channel", axis ? std::string(hal::axis_name(static_cast<hal::Axis>(e.channel)))
+                           : (e.channel == hal::kAxisCount ? std::string("buttons") : std::string("-"))},
+          {"text", hal::describe_event(e, rig)}};
 }
 
 void InceptorRun::stop() {
@@ -97,18 +113,7 @@ nlohmann::json InceptorRun::report(const tasks::Simulation& sim) {
     sources.push_back(s);
   }
   nlohmann::json events = nlohmann::json::array();
-  for (const hal::InceptorEvent& e : events_) {
-    const double t = sim.sim_time_of(e.t_ns);
-    const bool axis = e.channel < hal::kAxisCount;
-    events.push_back({{"sim_time_s", std::isfinite(t) ? nlohmann::json(t) : nlohmann::json(nullptr)},
-                      {"monotonic_s", static_cast<double>(e.t_ns) * 1e-9},
-                      {"kind", kind_name(e.kind)},
-                      {"consequence", consequence(e.kind)},
-                      {"device", e.device < rig.devices.size() ? rig.devices[e.device].name : std::string("-")},
-                      {"channel", axis ? std::string(hal::axis_name(static_cast<hal::Axis>(e.channel)))
-                                       : (e.channel == hal::kAxisCount ? std::string("buttons") : std::string("-"))},
-                      {"text", hal::describe_event(e, rig)}});
-  }
+  for (const hal::InceptorEvent& e : events_) events.push_back(event_json(e, sim));
   nlohmann::json stale = nlohmann::json::object(), failed = nlohmann::json::object();
   for (std::size_t ch = 0; ch <= hal::kAxisCount; ++ch) {
     const std::string n = ch < hal::kAxisCount ? std::string(hal::axis_name(static_cast<hal::Axis>(ch))) : "buttons";

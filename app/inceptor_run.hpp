@@ -27,9 +27,14 @@ class InceptorRun {
   const rt::Latest<hal::InceptorSample>& latest() const noexcept { return io_->latest(); }
   std::size_t sources() const noexcept { return io_->rig().devices.size(); }
   const std::string& sched_problem() const noexcept { return io_->sched_problem(); }
-  // Moves the hub's events into the log (call from a non-RT thread, often
-  // enough that the 256-event ring does not fill: the run's 5 Hz monitor).
-  void drain();
+  // Moves the hub's events into the log (call from one non-RT thread, often
+  // enough that the 256-event ring does not fill: the run's event log, every
+  // 10 ms); returns how many arrived. events() holds them all, in order.
+  std::size_t drain();
+  const std::vector<hal::InceptorEvent>& events() const noexcept { return events_; }
+  // One event as summary.json and events.jsonl give it (sim time, kind,
+  // consequence, device, channel, text).
+  nlohmann::json event_json(const hal::InceptorEvent& e, const tasks::Simulation& sim) const;
   void stop();
   // summary.json "inceptors": per source the input age at the dynamics task
   // (p50/p99/max/mean, us), the events (caution at stale, fail-safe at

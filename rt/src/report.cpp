@@ -4,11 +4,7 @@
 
 namespace hsim::rt {
 
-namespace {
-double us(Nanos ns) { return static_cast<double>(ns) / 1e3; }
-double us(double ns) { return ns / 1e3; }
-
-const char* cause_name(MissCause c) {
+const char* cause_name(MissCause c) noexcept {
   switch (c) {
     case MissCause::kLateWakeup: return "late_wakeup";
     case MissCause::kLongStep: return "long_step";
@@ -18,6 +14,10 @@ const char* cause_name(MissCause c) {
   }
   return "unknown";
 }
+
+namespace {
+double us(Nanos ns) { return static_cast<double>(ns) / 1e3; }
+double us(double ns) { return ns / 1e3; }
 
 // Every logged miss: when (tick and simulated time), why, and its parts.
 nlohmann::json miss_list(const TaskStats& s, Nanos tick_ns) {

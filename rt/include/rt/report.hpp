@@ -11,6 +11,9 @@ namespace hsim::rt {
 
 std::string format_table(const Executive& ex);
 
+// "late_wakeup", "long_step", "preempted", "backlog".
+const char* cause_name(MissCause c) noexcept;
+
 // {"realtime": bool, "rt": {...}, "tick_us": ..., "tasks": [...]}. Each task
 // entry has name, period_us, priority, releases, deadline_misses, cpu_us_*,
 // response_us_*, wakeup_latency_us_*; `with_histograms` adds the wake-up

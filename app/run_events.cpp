@@ -1,0 +1,237 @@
+#include "run_events.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "hal/loading_protocol.hpp"
+#include "hal/motion_frame.hpp"
+#include "motion/safety.hpp"
+#include "pilot/pilot.hpp"
+#include "rt/report.hpp"
+#include "rt/time.hpp"
+
+namespace hsim::app {
+namespace {
+
+constexpr std::size_t kCauses = static_cast<std::size_t>(rt::MissCause::kCount);
+
+double us(rt::Nanos ns) { return static_cast<double>(ns) / 1e3; }
+
+std::string loader_status_text(std::uint32_t bits) {
+  std::string s;
+  if ((bits & hal::kLoaderStatusHolding) != 0) s += "holding ";
+  if ((bits & hal::kLoaderStatusPassive) != 0) s += "passive ";
+  if ((bits & hal::kLoaderStatusFault) != 0) s += "fault ";
+  if (s.empty()) return "active";
+  s.pop_back();
+  return s;
+}
+
+}  // namespace
+
+RunEventLog::RunEventLog(const std::string& path, const tasks::Simulation& sim, const rt::Executive& ex,
+                         InceptorRun* inceptors)
+    : sim_(sim), ex_(ex), inceptors_(inceptors) {
+  file_ = std::fopen(path.c_str(), "w");
+  if (file_ == nullptr) throw std::runtime_error(fmt::format("{}: cannot write", path));
+  logged_.assign(ex.size(), 0);
+  causes_.assign(ex.size(), std::vector<std::uint64_t>(kCauses, 0));
+  if (const tasks::VisualTask* v = sim.visual(); v != nullptr) {
+    for (std::size_t i = 0; i < v->link().destination_count(); ++i) {
+      const hal::VisualDestination& d = v->link().destination(i);
+      const std::string where = fmt::format("{} {}:{}", hal::to_string(d.protocol), d.host, d.port);
+      visual_refused_.push_back({"visual", "unreachable", where});
+      visual_errors_.push_back({"visual", "send_errors", where});
+    }
+  }
+  running_.store(true, std::memory_order_release);
+  thread_ = std::thread([this] { loop(); });
+}
+
+RunEventLog::~RunEventLog() { stop(); }
+
+void RunEventLog::stop() {
+  if (!running_.exchange(false)) return;
+  thread_.join();
+  poll(rt::monotonic_now(), true);
+  std::fclose(file_);
+  file_ = nullptr;
+}
+
+void RunEventLog::loop() {
+  std::int64_t next = rt::monotonic_now();
+  while (running_.load(std::memory_order_acquire)) {
+    poll(rt::monotonic_now(), false);
+    next += kPollNs;
+    rt::sleep_until(next);
+  }
+}
+
+void RunEventLog::write(std::int64_t at_ns, const char* source, const char* event, nlohmann::json fields, double t_s) {
+  const double t = std::isnan(t_s) ? sim_.sim_time_of(at_ns) : t_s;
+  nlohmann::ordered_json j;
+  j["t_s"] = std::isfinite(t) ? nlohmann::ordered_json(t) : nlohmann::ordered_json(nullptr);
+  j["monotonic_s"] = static_cast<double>(at_ns) * 1e-9;
+  j["source"] = source;
+  j["event"] = event;
+  for (auto& [k, v] : fields.items()) j[k] = v;
+  const std::string line = j.dump();
+  std::fputs(line.c_str(), file_);
+  std::fputc('\n', file_);
+  wrote_ = true;
+  lines_.fetch_add(1, std::memory_order_relaxed);
+}
+
+void RunEventLog::burst(Burst& b, std::uint64_t value, std::int64_t now_ns, bool final) {
+  if (value > b.last) {
+    if (!b.active) {
+      b.active = true;
+      b.at_begin = b.last;
+      b.began_ns = now_ns;
+      nlohmann::json f = {{"phase", "began"}};
+      if (!b.detail.empty()) f["where"] = b.detail;
+      write(now_ns, b.source, b.event, f);
+    }
+    b.last_change_ns = now_ns;
+    b.last = value;
+  }
+  if (b.active && (final || now_ns - b.last_change_ns >= kBurstQuietNs)) {
+    b.active = false;
+    nlohmann::json f = {{"phase", "ended"},
+                        {"count", b.last - b.at_begin},
+                        {"duration_s", static_cast<double>(b.last_change_ns - b.began_ns) * 1e-9}};
+    if (!b.detail.empty()) f["where"] = b.detail;
+    write(b.last_change_ns, b.source, b.event, f);
+  }
+}
+
+void RunEventLog::poll(std::int64_t now, bool final) {
+  // Mission: the automatic pilot's phase, the result, a takeover.
+  tasks::SimState s;
+  if (sim_.state().read(s) != 0 && s.pilot_phase != phase_) {
+    write(now, "mission", "phase", {{"phase", pilot::to_string(static_cast<pilot::Phase>(s.pilot_phase))}});
+    phase_ = s.pilot_phase;
+  }
+  const mission::MissionStatus m = sim_.mission();
+  if (static_cast<int>(m.result) != result_) {
+    if (result_ >= 0 || m.result != mission::MissionResult::kInProgress) {
+      write(now, "mission", "result", {{"result", mission::to_string(m.result)}, {"reason", m.reason}});
+    }
+    result_ = static_cast<int>(m.result);
+  }
+  if (m.taken_over && !taken_over_) {
+    write(now, "mission", "takeover",
+          {{"takeover_time_s", m.takeover_time_s},
+           {"by", m.takeover_axis < 0 ? std::string("AFCS disengage button")
+                                      : std::string(hal::axis_name(static_cast<hal::Axis>(m.takeover_axis)))}});
+    taken_over_ = true;
+  }
+
+  // Executive: each logged miss exactly; beyond the log, counts per poll.
+  for (std::size_t i = 0; i < ex_.size(); ++i) {
+    const rt::TaskStats& st = ex_.stats(i);
+    const std::uint32_t n = st.miss_log_count.load(std::memory_order_acquire);
+    for (; logged_[i] < n; ++logged_[i]) {
+      const rt::MissRecord& r = st.miss_log[logged_[i]];
+      ++causes_[i][static_cast<std::size_t>(r.cause)];
+      // The simulated time of the release that missed (its tick), not of the poll.
+      const double t = static_cast<double>(r.tick) * static_cast<double>(ex_.options().tick_ns) * 1e-9;
+      write(now, "executive", "deadline_miss",
+            {{"task", ex_.table()[i].name},
+             {"tick", r.tick},
+             {"cause", rt::cause_name(r.cause)},
+             {"wakeup_late_us", us(r.wakeup_late_ns)},
+             {"cpu_us", us(r.cpu_ns)},
+             {"preempted_us", us(r.preempted_ns)}},
+            t);
+    }
+    if (n < rt::kMissLogSize) continue;  // until the log is full it holds every miss
+    for (std::size_t c = 0; c < kCauses; ++c) {
+      const std::uint64_t total = st.misses_by(static_cast<rt::MissCause>(c));
+      if (total > causes_[i][c]) {
+        write(now, "executive", "deadline_miss",
+              {{"task", ex_.table()[i].name},
+               {"cause", rt::cause_name(static_cast<rt::MissCause>(c))},
+               {"count", total - causes_[i][c]},
+               {"within_s", static_cast<double>(kPollNs) * 1e-9}});
+        causes_[i][c] = total;
+      }
+    }
+  }
+
+  // Inceptors: the hub's events, and inputs refused.
+  if (inceptors_ != nullptr) {
+    inceptors_->drain();
+    const auto& events = inceptors_->events();
+    for (; inceptor_events_ < events.size(); ++inceptor_events_) {
+      nlohmann::json e = inceptors_->event_json(events[inceptor_events_], sim_);
+      const std::int64_t at = events[inceptor_events_].t_ns;
+      const std::string kind = e["kind"];
+      e.erase("sim_time_s");
+      e.erase("monotonic_s");
+      e.erase("kind");
+      write(at, "inceptors", kind.c_str(), e);
+    }
+    hal::InceptorSample is;
+    if (inceptors_->latest().read(is) != 0) burst(inceptor_rejected_, is.rejected_total, now, final);
+  }
+
+  // Visual: refused datagrams (no receiver) and other send errors, per destination.
+  if (const tasks::VisualTask* v = sim_.visual(); v != nullptr) {
+    for (std::size_t i = 0; i < visual_refused_.size(); ++i) {
+      burst(visual_refused_[i], v->link().stats(i).dropped_refused.load(std::memory_order_relaxed), now, final);
+      burst(visual_errors_[i], v->link().stats(i).errors.load(std::memory_order_relaxed), now, final);
+    }
+  }
+
+  // Control loader.
+  if (const auto* lr = sim_.loading_report(); lr != nullptr) {
+    tasks::LoadingReport r;
+    if (lr->read(r) != 0 && r.link_open) {
+      // "link_up" at the first report, then "link_lost" / "link_restored".
+      if (r.link_fresh && loader_fresh_ != 1) {
+        write(now, "loader", loader_fresh_ < 0 ? "link_up" : "link_restored", {});
+        loader_fresh_ = 1;
+      } else if (!r.link_fresh && loader_fresh_ == 1) {
+        write(now, "loader", "link_lost", {});
+        loader_fresh_ = 0;
+      }
+      if (r.loader_status != loader_status_) {
+        write(now, "loader", "status", {{"status", loader_status_text(r.loader_status)}});
+        loader_status_ = r.loader_status;
+      }
+      burst(loader_rejected_, r.rejected_reports, now, final);
+      burst(loader_strangers_, r.rejected_datagrams, now, final);
+    }
+  }
+
+  // Motion platform.
+  if (const auto* mr = sim_.motion_report(); mr != nullptr) {
+    tasks::MotionReport r;
+    if (mr->read(r) != 0) {
+      if (static_cast<int>(r.state) != motion_state_) {
+        write(now, "motion", "state",
+              {{"state", motion::to_string(r.state)}, {"park_reason", motion::to_string(r.park_reason)}});
+        motion_state_ = static_cast<int>(r.state);
+      }
+      if (r.link_open && static_cast<int>(r.platform_silent) != platform_silent_) {
+        if (platform_silent_ >= 0 || r.platform_silent) {
+          write(now, "motion", r.platform_silent ? "platform_silent" : "platform_answering",
+                {{"statuses", r.platform_statuses}});
+        }
+        platform_silent_ = r.platform_silent ? 1 : 0;
+      }
+      burst(motion_strangers_, r.rejected_datagrams, now, final);
+    }
+  }
+
+  burst(recorder_drops_, sim_.recorder_drops(), now, final);
+  if (wrote_) {
+    std::fflush(file_);
+    wrote_ = false;
+  }
+}
+
+}  // namespace hsim::app

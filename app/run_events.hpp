@@ -1,0 +1,110 @@
+#pragma once
+// events.jsonl: what happened during a real-time run and when, one JSON
+// object per line, for the engineer after the run and for a soak's checks
+// (tools/soak). A watcher thread (SCHED_OTHER, never the periodic path)
+// looks every 10 ms at what the tasks publish and at the executive's
+// counters, and writes a line for each change:
+//
+//   source      event                        when
+//   mission     phase, result, takeover      the automatic pilot's phase, the result, a human taking over
+//   executive   deadline_miss                every miss of the run's first 64 per task, exactly (tick,
+//                                            cause, CPU, wake-up, preemption); after those, one line per
+//                                            10 ms poll and cause with the count
+//   inceptors   stale, failed, recovered,    the rig hub's events (caution, fail-safe), as summary.json
+//               failsafe_*, device_*         has them
+//   inceptors   inputs_rejected              a burst of inputs refused (malformed, out of range, strangers)
+//   visual      unreachable                  a burst of datagrams refused (no receiver: ICMP), per destination
+//   visual      send_errors                  a burst of other send errors
+//   loader      link_up, link_lost,          the first report; none within the link timeout; back
+//               link_restored
+//   loader      reports_rejected             a burst of reports not flown (NaN positions)
+//   loader      status                       the loader's status bits (holding, passive)
+//   motion      state                        the drive's safety state, with the park reason
+//   motion      platform_silent, platform_answering   the platform's status datagrams stop / come back
+//   motion, loader  strangers_rejected       a burst of datagrams from others than the rig
+//   recorder    rows_dropped                 history rows the recorder's ring had no room for
+//
+// A burst has a "began" line at its first count and an "ended" line (with
+// the count and the duration) once the counter has been still for 0.5 s;
+// the ended line's time is that of the burst's last count. Every line has
+// `t_s` (simulated time of the instant it was detected, null before the
+// first step), `monotonic_s` and `source`, `event`. The file is flushed at
+// every poll that wrote a line, so SIGKILL loses at most 10 ms of it.
+#include <atomic>
+#include <cstdint>
+#include <cstdio>
+#include <limits>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "inceptor_run.hpp"
+#include "rt/executive.hpp"
+#include "tasks/simulation.hpp"
+
+namespace hsim::app {
+
+class RunEventLog {
+ public:
+  static constexpr std::int64_t kPollNs = 10'000'000;
+  static constexpr std::int64_t kBurstQuietNs = 500'000'000;
+
+  // Opens `path` and starts watching; throws std::runtime_error naming the
+  // file. `inceptors` may be null; when set, the log drains its events.
+  RunEventLog(const std::string& path, const tasks::Simulation& sim, const rt::Executive& ex, InceptorRun* inceptors);
+  ~RunEventLog();
+  RunEventLog(const RunEventLog&) = delete;
+  RunEventLog& operator=(const RunEventLog&) = delete;
+
+  // A last look (bursts still open are ended), then the file is closed.
+  void stop();
+  std::uint64_t lines() const noexcept { return lines_.load(std::memory_order_relaxed); }
+
+ private:
+  struct Burst {
+    const char* source;
+    const char* event;
+    std::string detail;         // e.g. the destination
+    std::uint64_t last = 0;     // counter at the previous poll
+    std::uint64_t at_begin = 0; // counter before the burst
+    bool active = false;
+    std::int64_t began_ns = 0, last_change_ns = 0;
+  };
+  void loop();
+  void poll(std::int64_t now_ns, bool final);
+  void burst(Burst& b, std::uint64_t value, std::int64_t now_ns, bool final);
+  // `t_s`: the simulated time to give, NaN = that of `at_ns`.
+  void write(std::int64_t at_ns, const char* source, const char* event, nlohmann::json fields,
+             double t_s = std::numeric_limits<double>::quiet_NaN());
+
+  const tasks::Simulation& sim_;
+  const rt::Executive& ex_;
+  InceptorRun* inceptors_;
+  std::FILE* file_ = nullptr;
+  bool wrote_ = false;
+  std::atomic<bool> running_{false};
+  std::atomic<std::uint64_t> lines_{0};
+  std::thread thread_;
+
+  // What the previous poll saw.
+  int phase_ = -1;
+  int result_ = -1;
+  bool taken_over_ = false;
+  std::vector<std::uint32_t> logged_;                // per task: miss log entries written
+  std::vector<std::vector<std::uint64_t>> causes_;   // per task, per cause: misses written
+  std::size_t inceptor_events_ = 0;
+  Burst inceptor_rejected_{"inceptors", "inputs_rejected", {}};
+  std::vector<Burst> visual_refused_, visual_errors_;
+  int loader_fresh_ = -1;  // -1: never fresh yet
+  std::uint32_t loader_status_ = 0;
+  Burst loader_rejected_{"loader", "reports_rejected", {}};
+  Burst loader_strangers_{"loader", "strangers_rejected", {}};
+  int motion_state_ = -1;
+  int platform_silent_ = -1;
+  Burst motion_strangers_{"motion", "strangers_rejected", {}};
+  Burst recorder_drops_{"recorder", "rows_dropped", {}};
+};
+
+}  // namespace hsim::app
