@@ -63,7 +63,7 @@ ScenarioConfig load_scenario(const std::string& path, const std::vector<std::str
     c.start_height_m = m->number_or("start_height_m", c.start_height_m, Range::closed(1.0, 1000.0));
     c.start_speed_kt = m->number_or("start_speed_kt", c.start_speed_kt, Range::closed(0.0, 150.0));
     c.duration_s = m->number_or("duration_s", c.duration_s, Range::closed(1.0, 7200.0));
-    c.on_deck_hold_s = m->number_or("on_deck_hold_s", c.on_deck_hold_s, Range::closed(0.0, 600.0));
+    c.on_deck_hold_s = m->number_or("on_deck_hold_s", c.on_deck_hold_s, Range::closed(0.0, 7200.0));
     c.autopilot = m->boolean_or("autopilot", c.autopilot);
   }
   doc.finish();
