@@ -7,12 +7,15 @@ cxx="$1"; src="$2"; work="$3"; name="$4"; secs="$5"
 mkdir -p "$work/corpus_$name"
 bin="$work/fuzz_$name"
 hal="$src/hal/src"
-sources=("$src/tests/hal/fuzz/fuzz_$name.cpp" "$hal/can_decoder.cpp" "$hal/inceptor_calibration.cpp"
-         "$hal/inceptor_rig.cpp" "$hal/inceptor_sample.cpp" "$hal/udp_inceptor_datagram.cpp"
-         "$hal/hidraw_descriptor.cpp" "$hal/hidraw_source.cpp" "$hal/evdev_decoder.cpp"
-         "$hal/loading_protocol.cpp" "$hal/motion_frame.cpp" "$hal/visual_hsim.cpp" "$hal/visual_fgnetfdm.cpp"
-         "$hal/visual_geodesy.cpp")
+# The hal decoder sources every target links, compiled once per work directory (the fuzz tests
+# run in parallel: under a lock) and again only when a source or a header is newer.
+common=("$hal/can_decoder.cpp" "$hal/inceptor_calibration.cpp" "$hal/inceptor_rig.cpp" "$hal/inceptor_sample.cpp"
+        "$hal/udp_inceptor_datagram.cpp" "$hal/hidraw_descriptor.cpp" "$hal/hidraw_source.cpp"
+        "$hal/evdev_decoder.cpp" "$hal/loading_protocol.cpp" "$hal/motion_frame.cpp" "$hal/visual_hsim.cpp"
+        "$hal/visual_fgnetfdm.cpp" "$hal/visual_geodesy.cpp")
+sources=("$src/tests/hal/fuzz/fuzz_$name.cpp")
 includes=(-I"$src/hal/include" -I"$src/rt/include")
+flags=(-std=c++20 -O1 -g -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined)
 case "$name" in
   # Two findings in Debian's toml++ 3.3, not in hsim, kept out of the way so that the fuzzer can
   # look past them (the reader's behaviour on both is tested in tests/config):
@@ -26,14 +29,33 @@ case "$name" in
   toml_*) sources+=("$src/config/src/toml_reader.cpp" "$src/config/src/visual_config.cpp")
           includes+=(-I"$src/config/include" "-DTOML_ASSERT(expr)=((void)0)" -fno-sanitize=unreachable) ;;
 esac
-newest=0
-for f in "${sources[@]}" "$src"/hal/include/hal/*.hpp "$src"/config/include/config/*.hpp; do
+newest_header=0
+for f in "$src"/hal/include/hal/*.hpp "$src"/rt/include/rt/*.hpp "$src"/config/include/config/*.hpp; do
+  t=$(stat -c %Y "$f"); ((t > newest_header)) && newest_header=$t
+done
+objdir="$work/obj"
+mkdir -p "$objdir"
+objects=()
+for f in "${common[@]}"; do objects+=("$objdir/$(basename "$f" .cpp).o"); done
+(
+  flock 9
+  for f in "${common[@]}"; do
+    o="$objdir/$(basename "$f" .cpp).o"
+    if [ ! -f "$o" ] || (( $(stat -c %Y "$o") < $(stat -c %Y "$f") || $(stat -c %Y "$o") < newest_header )); then
+      echo "compiling $(basename "$f")"
+      "$cxx" "${flags[@]}" -I"$src/hal/include" -I"$src/rt/include" -c "$f" -o "$o.tmp"
+      mv "$o.tmp" "$o"
+    fi
+  done
+) 9>"$work/obj.lock"
+newest=$newest_header
+for f in "${sources[@]}" "${objects[@]}"; do
   t=$(stat -c %Y "$f"); ((t > newest)) && newest=$t
 done
 if [ ! -x "$bin" ] || (( $(stat -c %Y "$bin") < newest )); then
   echo "building $bin"
-  "$cxx" -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
-    "${includes[@]}" "${sources[@]}" -lfmt -o "$bin.tmp"
+  "$cxx" "${flags[@]}" "${includes[@]}" "${sources[@]}" "${objects[@]}" \
+    -fsanitize=fuzzer,address,undefined -lfmt -o "$bin.tmp"
   mv "$bin.tmp" "$bin"
 fi
 # Seed corpora from the unit tests' shapes, so the fuzzer starts from valid input.
