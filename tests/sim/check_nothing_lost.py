@@ -82,6 +82,9 @@ sim_at_kill = s["run"]["sim_time_s"] + (killed_at - s["run"]["updated_unix_s"])
 after = progress(report)
 check(after is not None and after["run"]["finished"] is False,
       "after SIGKILL summary.json is a whole JSON file that says the run did not finish")
+with open(os.path.join(report, "events.jsonl")) as f:
+    lines = f.read().split("\n")
+check(lines[-1] == "" and all(json.loads(x)["source"] for x in lines[:-1]), "events.jsonl ends on a whole line")
 text, header, rows = history(report)
 check(text.endswith("\n") and all(len(r.split(",")) == len(header) for r in rows),
       f"history.csv ends on a whole row and every row has its {len(header)} columns")
@@ -106,6 +109,11 @@ for sig, name in ((signal.SIGTERM, "SIGTERM"), (signal.SIGINT, "SIGINT")):
     _, _, rows = history(report)
     check(s is not None and len(rows) == s["recorder"]["rows"] and s["recorder"]["dropped"] == 0,
           f"{name}: history.csv holds every row the recorder wrote ({len(rows)})")
+    with open(os.path.join(report, "events.jsonl")) as f:
+        events = [json.loads(line) for line in f]
+    check(s is not None and len(events) == s["events"]["lines"] and
+          any(e["source"] == "mission" and e["event"] == "phase" and e["phase"] == "approach" for e in events),
+          f"{name}: events.jsonl is whole JSON lines, as many as summary.json counts, from the approach on")
 
 # 3. A NaN in the flight model at 4 s (the test build's fault injection), on the virtual clock.
 report = os.path.join(TMP, "nan")
