@@ -54,8 +54,9 @@ for f in "${sources[@]}" "${objects[@]}"; do
 done
 if [ ! -x "$bin" ] || (( $(stat -c %Y "$bin") < newest )); then
   echo "building $bin"
-  "$cxx" "${flags[@]}" "${includes[@]}" "${sources[@]}" "${objects[@]}" \
-    -fsanitize=fuzzer,address,undefined -lfmt -o "$bin.tmp"
+  # The target's own flags (a toml target's -fno-sanitize=unreachable) come after the sanitizers.
+  "$cxx" "${flags[@]}" -fsanitize=fuzzer,address,undefined "${includes[@]}" "${sources[@]}" "${objects[@]}" \
+    -lfmt -o "$bin.tmp"
   mv "$bin.tmp" "$bin"
 fi
 # Seed corpora from the unit tests' shapes, so the fuzzer starts from valid input.
