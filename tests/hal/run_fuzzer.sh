@@ -30,7 +30,8 @@ case "$name" in
           includes+=(-I"$src/config/include" "-DTOML_ASSERT(expr)=((void)0)" -fno-sanitize=unreachable) ;;
 esac
 newest_header=0
-for f in "$src"/hal/include/hal/*.hpp "$src"/rt/include/rt/*.hpp "$src"/config/include/config/*.hpp; do
+# (this script counts as a header: it holds the flags)
+for f in "$src"/hal/include/hal/*.hpp "$src"/rt/include/rt/*.hpp "$src"/config/include/config/*.hpp "$0"; do
   t=$(stat -c %Y "$f"); ((t > newest_header)) && newest_header=$t
 done
 objdir="$work/obj"
