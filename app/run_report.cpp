@@ -207,7 +207,9 @@ double unix_now_s() noexcept {
 
 namespace {
 
-std::string utc_text(double unix_s) { return config::format_utc(unix_s); }
+nlohmann::json recorder_json(const tasks::Simulation& sim) {
+  return {{"rows", sim.recorder_rows()}, {"dropped", sim.recorder_drops()}, {"file", "history.csv"}};
+}
 
 std::uint64_t deadline_misses(const rt::Executive& ex) {
   std::uint64_t n = 0;
@@ -226,8 +228,8 @@ void write_progress_summary(const std::string& dir, const LoadedSetup& setup, co
   const nlohmann::json j = {
       {"run",
        {{"finished", false},
-        {"started_utc", utc_text(life.started_unix_s)},
-        {"updated_utc", utc_text(now)},
+        {"started_utc", config::format_utc(life.started_unix_s)},
+        {"updated_utc", config::format_utc(now)},
         {"updated_unix_s", now},
         {"wall_s", now - life.started_unix_s},
         {"sim_time_s", stepped ? s.t_s : 0.0}}},
@@ -238,7 +240,7 @@ void write_progress_summary(const std::string& dir, const LoadedSetup& setup, co
        {{"result", mission::to_string(m.result)},
         {"phase", stepped ? pilot::to_string(static_cast<pilot::Phase>(s.pilot_phase)) : "start"},
         {"human_in_control", stepped && s.human_in_control}}},
-      {"recorder", {{"rows", sim.recorder_rows()}, {"dropped", sim.recorder_drops()}, {"file", "history.csv"}}},
+      {"recorder", recorder_json(sim)},
       {"executive", {{"ticks", ex.ticks_done()}, {"deadline_misses", deadline_misses(ex)}}},
       {"report_dir", dir},
   };
@@ -313,8 +315,8 @@ nlohmann::json write_run_report(const std::string& dir, const LoadedSetup& setup
       {"run",
        {{"finished", true},
         {"ended_by", life.ended_by},
-        {"started_utc", utc_text(life.started_unix_s)},
-        {"ended_utc", utc_text(unix_now_s())}}},
+        {"started_utc", config::format_utc(life.started_unix_s)},
+        {"ended_utc", config::format_utc(unix_now_s())}}},
       {"mission", mission},
       {"trim",
        {{"speed_kt", sc.ship_speed_kt + sc.start_speed_kt},
@@ -324,7 +326,7 @@ nlohmann::json write_run_report(const std::string& dir, const LoadedSetup& setup
         {"collective", sim.trim().pilot.collective}}},
       {"quiescent_periods", periods},
       {"final", final_state},
-      {"recorder", {{"rows", sim.recorder_rows()}, {"dropped", sim.recorder_drops()}, {"file", "history.csv"}}},
+      {"recorder", recorder_json(sim)},
       {"executive", exec},
       // The run itself (the executive's run, not the start-up and trim):
       // getrusage(RUSAGE_SELF) before and after, so every thread counts.

@@ -75,10 +75,10 @@ const motion::MotionOutput& MotionTask::run(bool quit, std::int64_t now_ns) noex
   in.command.power = true;
   in.command.engage = cfg_.engage_at_start && !quit;
   in.command.quit = quit;
+  const motion::SafetyState before = drive_.output().state;
   // A platform that stopped answering while driven: park it (it may still
   // listen) and latch the fault; an operator resets it.
-  const motion::SafetyState now_state = drive_.output().state;
-  const bool driven = now_state == motion::SafetyState::kEngaging || now_state == motion::SafetyState::kEngaged;
+  const bool driven = before == motion::SafetyState::kEngaging || before == motion::SafetyState::kEngaged;
   const bool silent = report_.link_open && sender_.platform_silent(now_ns);
   if (silent && driven) {
     in.command.fault = true;
@@ -87,7 +87,6 @@ const motion::MotionOutput& MotionTask::run(bool quit, std::int64_t now_ns) noex
       report_.platform_silent_s = static_cast<double>(report_.steps) * period_s_;
     }
   }
-  const motion::SafetyState before = drive_.output().state;
   const motion::MotionOutput& o = drive_.step(in, period_s_);
 
   hal::MotionSample ms;

@@ -86,17 +86,13 @@ Simulation::Simulation(const SimSetup& setup) : setup_(setup), heli_(setup.aircr
   d.afcs.publish(AfcsOut{});
   d.mission.publish(MissionStatus{});
 
-  // A test build's overrun storms: the stormed tasks run wrapped.
+  // A test build's overrun storms: each stormed task runs wrapped (one wrapper
+  // takes all the storms on its task).
   if constexpr (kTestHooks) {
-    for (const ScheduleRow& row : kSchedule) {
-      if (rt::Task* t = task_of(row.id); t != nullptr) {
-        for (std::size_t i = 0; i < setup_.test_faults.storm_count; ++i) {
-          if (setup_.test_faults.storms[i].task == row.id) {
-            storms_[static_cast<std::size_t>(row.id)] = std::make_unique<StormTask>(*t, row.id, setup_.test_faults);
-            break;
-          }
-        }
-      }
+    for (std::size_t i = 0; i < setup_.test_faults.storm_count; ++i) {
+      const TaskId id = setup_.test_faults.storms[i].task;
+      auto& storm = storms_[static_cast<std::size_t>(id)];
+      if (rt::Task* t = task_of(id); t != nullptr && !storm) storm = std::make_unique<StormTask>(*t, id, setup_.test_faults);
     }
   }
 }
