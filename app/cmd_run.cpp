@@ -228,7 +228,9 @@ void run(const Options& o) {
     return;
   }
   const int sig = StopOnSignal::signal_number();
-  life.ended_by = sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : sim.mission().finished ? "mission" : "duration";
+  const mission::MissionStatus ended = sim.mission();
+  const bool mission_over = ended.finished && ended.result != mission::MissionResult::kTimedOut;
+  life.ended_by = sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : mission_over ? "mission" : "duration";
   nlohmann::json extra = nlohmann::json::object();
   if (inceptors) extra["inceptors"] = inceptors->report(sim);
   if (events) extra["events"] = {{"file", "events.jsonl"}, {"lines", events->lines()}};

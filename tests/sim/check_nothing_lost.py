@@ -149,6 +149,14 @@ s = progress(report)
 check(s is not None and s["run"]["finished"] and s["run"]["ended_by"] == "SIGTERM",
       "a worker whose parent was killed ends within 10 s, by SIGTERM, with its report")
 
+# A run that reaches mission.duration_s says so.
+report = os.path.join(TMP, "duration")
+p = subprocess.run([HSIM, "run", "--fast", "--quiet", "--no-plots", "--duration-s", "2", "--report", report],
+                   capture_output=True, text=True, timeout=120)
+s = progress(report)
+check(p.returncode == 0 and s["run"]["ended_by"] == "duration" and s["mission"]["result"] == "timed_out",
+      "a run that reaches its duration is ended by 'duration'")
+
 # A release build knows nothing of --test-fault; a wrong fault is refused with the reason.
 p = subprocess.run([HSIM, "run", "--fast", "--quiet", "--test-fault", "overrun@1:nosuchtask:3:4", "--report",
                     os.path.join(TMP, "bad")], capture_output=True, text=True, timeout=120)
