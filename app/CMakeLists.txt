@@ -1,12 +1,20 @@
 # app/: the `hsim` command, the composition root. May include everything.
 # Every cmd_*.cpp is one subcommand (it registers itself).
-file(GLOB _cmd_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/campaign/*.cpp)
+file(GLOB _cmd_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/campaign/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/ios/*.cpp)
 add_executable(hsim ${_cmd_sources})
-target_include_directories(hsim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(hsim PRIVATE hsim_tasks hsim_hal hsim_config hsim_rt CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+target_include_directories(hsim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(hsim PRIVATE hsim_tasks hsim_hal hsim_config hsim_rt CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
+                                   PkgConfig::HTTPLIB)
 foreach(_m IN ITEMS heli ship contact afcs pilot motion loading)
   if(TARGET hsim_models_${_m})
     target_link_libraries(hsim PRIVATE hsim_models_${_m})
   endif()
 endforeach()
 hsim_defaults(hsim)
+
+# The instructor's page, compiled in (app/ios/page.html -> ios/ios_page.hpp):
+# `hsim run --ios` needs no file beside the binary. An edit re-runs cmake.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ios/page.html)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/ios/page.html HSIM_IOS_PAGE)
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/ios/ios_page.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/ios/ios_page.hpp @ONLY)

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
+#include <optional>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -19,6 +20,7 @@
 
 #include "commands.hpp"
 #include "inceptor_run.hpp"
+#include "ios/ios_server.hpp"
 #include "common/units.hpp"
 #include "config/scenario_config.hpp"
 #include "pilot/pilot.hpp"
@@ -52,6 +54,8 @@ struct Options {
   std::vector<std::string> visual_to;
   std::vector<std::string> test_faults;  // test builds only (tasks/test_faults.hpp)
   long long parent_pid = 0;
+  std::string ios;        // [ADDR:]PORT of the instructor's page; empty: none
+  std::string ios_token;
 };
 
 // A campaign's worker ends with its campaign: the kernel sends SIGTERM when
@@ -95,8 +99,9 @@ void live_status(const rt::Executive& ex, void* user) {
     misses += ex.stats(i).deadline_misses.load(std::memory_order_relaxed);
     worst_us = std::max(worst_us, static_cast<double>(ex.stats(i).wakeup_max_ns.load(std::memory_order_relaxed)) / 1e3);
   }
+  const bool frozen = live->sim->instructor().clock.at(ex.ticks_done()).frozen;
   std::fprintf(stderr, "\r  t %6.1f s  %-15s  height over deck %6.1f m  to spot %6.1f m  misses %llu  worst wake-up %5.0f us ",
-               s.t_s, pilot::to_string(static_cast<pilot::Phase>(s.pilot_phase)), s.wheel_height_over_deck_m,
+               s.t_s, frozen ? "FROZEN" : pilot::to_string(static_cast<pilot::Phase>(s.pilot_phase)), s.wheel_height_over_deck_m,
                std::hypot(s.rel_pos_m[0], s.rel_pos_m[1]), static_cast<unsigned long long>(misses), worst_us);
 }
 
@@ -116,6 +121,19 @@ void run(const Options& o) {
     throw std::runtime_error("--rt must be off, try or require");
   }
   const bool fast = o.fast && !o.realtime;
+  // The instructor's page: checked before anything runs. The token from
+  // the command line, else the rig file's [ios] token.
+  std::optional<IosOptions> ios_options;
+  if (!o.ios.empty()) {
+    if (fast) throw std::runtime_error("--ios needs the real clock (it cannot steer a --fast run)");
+    ios_options = parse_ios_address(o.ios);
+    ios_options->token = o.ios_token.empty() ? rig_file.ios_token : o.ios_token;
+    if (!o.ios_token.empty() && o.ios_token.size() < 8) throw std::runtime_error("--ios-token: at least 8 characters");
+    if (!is_loopback(ios_options->host) && ios_options->token.empty()) {
+      throw std::runtime_error(fmt::format(
+          "--ios {}: serving beyond this machine needs a token (--ios-token, or token in the rig file's [ios])", o.ios));
+    }
+  }
   // Motion platform and control loader, if the rig file has them; their
   // links are real-time only (a rig must not see virtual-time commands).
   setup.sim.motion = rig_file.motion;
@@ -203,7 +221,13 @@ void run(const Options& o) {
   }
   // What happens on the real clock, and when (run_events.hpp).
   std::unique_ptr<RunEventLog> events;
-  if (!fast) events = std::make_unique<RunEventLog>(dir + "/events.jsonl", sim, ex, inceptors.get());
+  if (!fast) events = std::make_unique<RunEventLog>(dir + "/events.jsonl", sim, ex, inceptors.get(), &sim.instructor());
+  // The instructor's page (app/ios), served while the run goes on.
+  std::unique_ptr<IosServer> ios;
+  if (ios_options) {
+    ios = std::make_unique<IosServer>(*ios_options, sim, ex, events.get());
+    if (!o.json && !o.quiet) std::cout << fmt::format("  instructor station: {}\n", ios->url()) << std::flush;
+  }
   const auto ticks = static_cast<std::uint64_t>(std::ceil((setup.sim.scenario.duration_s + 1.0) / setup.sim.dt_s));
   bool ok = false;
   RunCpu cpu;
@@ -218,8 +242,11 @@ void run(const Options& o) {
     // hears nothing more parks by itself after its heartbeat timeout.
     if (setup.sim.motion) sim.park_motion(setup.sim.motion->params.safety.park_time_s + 2.0);
   }
+  ios.reset();
   if (events) events->stop();
-  cpu.sim_s = static_cast<double>(ex.ticks_done()) * setup.sim.dt_s;
+  // Simulated time: the executive's ticks less those frozen by the IOS.
+  const std::uint64_t frozen_ticks = sim.instructor().clock.frozen_ticks(ex.ticks_done());
+  cpu.sim_s = static_cast<double>(ex.ticks_done() - frozen_ticks) * setup.sim.dt_s;
   sim.stop_recording();
   if (isatty(STDERR_FILENO) != 0 && !fast) std::fprintf(stderr, "\r%120s\r", "");
   if (!ok) {
@@ -234,6 +261,11 @@ void run(const Options& o) {
   nlohmann::json extra = nlohmann::json::object();
   if (inceptors) extra["inceptors"] = inceptors->report(sim);
   if (events) extra["events"] = {{"file", "events.jsonl"}, {"lines", events->lines()}};
+  if (ios_options) {
+    extra["ios"] = {{"address", fmt::format("{}:{}", ios_options->host, ios_options->port)},
+                    {"frozen_s", static_cast<double>(frozen_ticks) * setup.sim.dt_s},
+                    {"commands", events ? events->ios_commands() : nlohmann::json::array()}};
+  }
   const nlohmann::json summary =
       write_run_report(dir, setup, sim, ex, life, !o.no_plots && !o.no_history, cpu, extra);
   if (o.json) {
@@ -265,6 +297,10 @@ void add_run(CLI::App& app) {
   cmd->add_option("--job-timing", o.job_timing,
                   "Per-job CPU time: thread-cpu (exact; a system call per job) or wall (CLOCK_MONOTONIC; batch runs)")
       ->check(CLI::IsMember({"thread-cpu", "wall"}));
+  cmd->add_option("--ios", o.ios,
+                  "Serve the instructor's page on [ADDR:]PORT (default address 127.0.0.1; real clock only)");
+  cmd->add_option("--ios-token", o.ios_token,
+                  "Token the instructor's page requires on every request (needed for a non-loopback --ios address)");
   cmd->add_option("--parent-pid", o.parent_pid, "End when this parent process ends (campaign workers)")->group("");
   if constexpr (tasks::kTestHooks) {
     cmd->add_option("--test-fault", o.test_faults,

@@ -1,5 +1,6 @@
 #include "run_events.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -32,8 +33,8 @@ std::string loader_status_text(std::uint32_t bits) {
 }  // namespace
 
 RunEventLog::RunEventLog(const std::string& path, const tasks::Simulation& sim, const rt::Executive& ex,
-                         InceptorRun* inceptors)
-    : sim_(sim), ex_(ex), inceptors_(inceptors) {
+                         InceptorRun* inceptors, tasks::InstructorLink* instructor)
+    : sim_(sim), ex_(ex), inceptors_(inceptors), instructor_(instructor) {
   file_ = std::fopen(path.c_str(), "w");
   if (file_ == nullptr) throw std::runtime_error(fmt::format("{}: cannot write", path));
   logged_.assign(ex.size(), 0);
@@ -69,8 +70,28 @@ void RunEventLog::loop() {
   }
 }
 
+double RunEventLog::sim_time_now(std::int64_t at_ns) const {
+  // Frozen: the simulated time stands where it stopped.
+  const tasks::SimClock::Phase p = sim_.instructor().clock.at(ex_.ticks_done());
+  if (p.frozen) return static_cast<double>(p.sim_tick) * static_cast<double>(ex_.options().tick_ns) * 1e-9;
+  return sim_.sim_time_of(at_ns);
+}
+
+std::uint64_t RunEventLog::lines_since(std::uint64_t from, std::vector<std::string>& out) const {
+  const std::lock_guard<std::mutex> lock(kept_mutex_);
+  for (std::uint64_t i = std::max(from, kept_first_); i < kept_first_ + kept_.size(); ++i) {
+    out.push_back(kept_[static_cast<std::size_t>(i - kept_first_)]);
+  }
+  return kept_first_ + kept_.size();
+}
+
+nlohmann::json RunEventLog::ios_commands() const {
+  const std::lock_guard<std::mutex> lock(kept_mutex_);
+  return commands_;
+}
+
 void RunEventLog::write(std::int64_t at_ns, const char* source, const char* event, nlohmann::json fields, double t_s) {
-  const double t = std::isnan(t_s) ? sim_.sim_time_of(at_ns) : t_s;
+  const double t = std::isnan(t_s) ? sim_time_now(at_ns) : t_s;
   nlohmann::ordered_json j;
   j["t_s"] = std::isfinite(t) ? nlohmann::ordered_json(t) : nlohmann::ordered_json(nullptr);
   j["monotonic_s"] = static_cast<double>(at_ns) * 1e-9;
@@ -82,6 +103,12 @@ void RunEventLog::write(std::int64_t at_ns, const char* source, const char* even
   std::fputc('\n', file_);
   wrote_ = true;
   lines_.fetch_add(1, std::memory_order_relaxed);
+  const std::lock_guard<std::mutex> lock(kept_mutex_);
+  kept_.push_back(line);
+  if (kept_.size() > kKeptLines) {
+    kept_.pop_front();
+    ++kept_first_;
+  }
 }
 
 void RunEventLog::burst(Burst& b, std::uint64_t value, std::int64_t now_ns, bool final) {
@@ -107,7 +134,76 @@ void RunEventLog::burst(Burst& b, std::uint64_t value, std::int64_t now_ns, bool
   }
 }
 
+void RunEventLog::poll_instructor(std::int64_t now) {
+  tasks::IosApplied a;
+  const double tick_s = static_cast<double>(ex_.options().tick_ns) * 1e-9;
+  while (instructor_->applied.pop(a)) {
+    nlohmann::json f = {{"seq", a.command.seq},
+                        {"command", tasks::to_string(a.command.kind)},
+                        {"tick", a.tick},
+                        {"effective_tick", a.effective_tick},
+                        {"changed", a.changed}};
+    const tasks::IosCommand& c = a.command;
+    switch (c.kind) {
+      case tasks::IosCommandKind::kWind:
+        f["from_deg"] = c.a;
+        f["speed_kt"] = c.b;
+        break;
+      case tasks::IosCommandKind::kShip:
+        f["speed_kt"] = c.a;
+        f["heading_deg"] = c.b;
+        break;
+      case tasks::IosCommandKind::kRestart: {
+        tasks::Restart r;
+        instructor_->restart.read(r);
+        if (r.seq == c.seq) {
+          f["x_m"] = r.rel_x_m;
+          f["y_m"] = r.rel_y_m;
+          f["height_m"] = r.height_m;
+        }
+        break;
+      }
+      case tasks::IosCommandKind::kAutopilot: f["engaged"] = c.a != 0.0; break;
+      case tasks::IosCommandKind::kAfcs: {
+        const auto bits = static_cast<std::uint32_t>(c.a);
+        nlohmann::json modes = nlohmann::json::array();
+        const std::pair<std::uint32_t, const char*> names[] = {
+            {tasks::kAfcsSas, "sas"},         {tasks::kAfcsAttitude, "attitude"}, {tasks::kAfcsAltitude, "altitude"},
+            {tasks::kAfcsRadarAltitude, "radar_altitude"}, {tasks::kAfcsHeading, "heading"}, {tasks::kAfcsAirspeed, "airspeed"}};
+        for (const auto& [bit, name] : names) {
+          if ((bits & bit) != 0) modes.push_back(name);
+        }
+        f["modes"] = modes;
+        break;
+      }
+      case tasks::IosCommandKind::kFailure: {
+        const auto fl = static_cast<tasks::Failure>(static_cast<int>(c.a));
+        f["failure"] = tasks::to_string(fl);
+        f["active"] = c.b != 0.0;
+        if (fl == tasks::Failure::kEngine) f["engine"] = static_cast<int>(c.c);
+        if (fl == tasks::Failure::kInceptor) f["axis"] = std::string(hal::axis_name(static_cast<hal::Axis>(static_cast<int>(c.c))));
+        break;
+      }
+      case tasks::IosCommandKind::kFreeze:
+      case tasks::IosCommandKind::kRun: break;
+    }
+    write(now, "ios", "command", f, a.t_s);
+    f["t_s"] = a.t_s;
+    const std::lock_guard<std::mutex> lock(kept_mutex_);
+    commands_.push_back(f);
+  }
+  const std::uint64_t k = ex_.ticks_done();
+  const tasks::SimClock::Phase p = instructor_->clock.at(k);
+  if (p.frozen != frozen_) {
+    frozen_ = p.frozen;
+    write(now, "ios", p.frozen ? "frozen" : "running",
+          {{"frozen_s", static_cast<double>(instructor_->clock.frozen_ticks(k)) * tick_s}},
+          static_cast<double>(p.sim_tick) * tick_s);
+  }
+}
+
 void RunEventLog::poll(std::int64_t now, bool final) {
+  if (instructor_ != nullptr) poll_instructor(now);
   // Mission: the automatic pilot's phase, the result, a takeover.
   tasks::SimState s;
   if (sim_.state().read(s) != 0 && s.pilot_phase != phase_) {
@@ -137,7 +233,8 @@ void RunEventLog::poll(std::int64_t now, bool final) {
       const rt::MissRecord& r = st.miss_log[logged_[i]];
       ++causes_[i][static_cast<std::size_t>(r.cause)];
       // The simulated time of the release that missed (its tick), not of the poll.
-      const double t = static_cast<double>(r.tick) * static_cast<double>(ex_.options().tick_ns) * 1e-9;
+      const double t = static_cast<double>(r.tick - sim_.instructor().clock.frozen_ticks(r.tick)) *
+                       static_cast<double>(ex_.options().tick_ns) * 1e-9;
       write(now, "executive", "deadline_miss",
             {{"task", ex_.table()[i].name},
              {"tick", r.tick},

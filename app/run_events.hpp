@@ -23,6 +23,9 @@
 //   motion      platform_silent, platform_answering   the platform's status datagrams stop / come back
 //   motion, loader  strangers_rejected       a burst of datagrams from others than the rig
 //   recorder    rows_dropped                 history rows the recorder's ring had no room for
+//   ios         command                      an instructor's command as the dynamics task applied it
+//                                            (number, arguments, tick, the tick it acts from)
+//   ios         frozen, running              the simulation froze / ran again (at the boundary tick)
 //
 // A burst has a "began" line at its first count and an "ended" line (with
 // the count and the duration) once the counter has been still for 0.5 s;
@@ -33,7 +36,9 @@
 #include <atomic>
 #include <cstdint>
 #include <cstdio>
+#include <deque>
 #include <limits>
+#include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -53,7 +58,10 @@ class RunEventLog {
 
   // Opens `path` and starts watching; throws std::runtime_error naming the
   // file. `inceptors` may be null; when set, the log drains its events.
-  RunEventLog(const std::string& path, const tasks::Simulation& sim, const rt::Executive& ex, InceptorRun* inceptors);
+  // `instructor`: the log drains what the IOS's commands did (the only
+  // reader of InstructorLink::applied); null: none.
+  RunEventLog(const std::string& path, const tasks::Simulation& sim, const rt::Executive& ex, InceptorRun* inceptors,
+              tasks::InstructorLink* instructor = nullptr);
   ~RunEventLog();
   RunEventLog(const RunEventLog&) = delete;
   RunEventLog& operator=(const RunEventLog&) = delete;
@@ -61,6 +69,13 @@ class RunEventLog {
   // A last look (bursts still open are ended), then the file is closed.
   void stop();
   std::uint64_t lines() const noexcept { return lines_.load(std::memory_order_relaxed); }
+  // Any thread: the lines from number `from` (0 = the first) that are still
+  // kept (the newest kKeptLines), appended to `out`; returns the number of
+  // the next line.
+  static constexpr std::size_t kKeptLines = 2000;
+  std::uint64_t lines_since(std::uint64_t from, std::vector<std::string>& out) const;
+  // The IOS's commands as applied, for summary.json (after stop()).
+  nlohmann::json ios_commands() const;
 
  private:
   struct Burst {
@@ -74,6 +89,8 @@ class RunEventLog {
   };
   void loop();
   void poll(std::int64_t now_ns, bool final);
+  void poll_instructor(std::int64_t now_ns);
+  double sim_time_now(std::int64_t at_ns) const;
   void burst(Burst& b, std::uint64_t value, std::int64_t now_ns, bool final);
   // `t_s`: the simulated time to give, NaN = that of `at_ns`.
   void write(std::int64_t at_ns, const char* source, const char* event, nlohmann::json fields,
@@ -82,11 +99,16 @@ class RunEventLog {
   const tasks::Simulation& sim_;
   const rt::Executive& ex_;
   InceptorRun* inceptors_;
+  tasks::InstructorLink* instructor_;
   std::FILE* file_ = nullptr;
   bool wrote_ = false;
   std::atomic<bool> running_{false};
   std::atomic<std::uint64_t> lines_{0};
   std::thread thread_;
+  mutable std::mutex kept_mutex_;  // the lines kept for lines_since() and the commands
+  std::deque<std::string> kept_;
+  std::uint64_t kept_first_ = 0;   // number of kept_.front()
+  nlohmann::json commands_ = nlohmann::json::array();
 
   // What the previous poll saw.
   int phase_ = -1;
@@ -105,6 +127,7 @@ class RunEventLog {
   int platform_silent_ = -1;
   Burst motion_strangers_{"motion", "strangers_rejected", {}};
   Burst recorder_drops_{"recorder", "rows_dropped", {}};
+  bool frozen_ = false;
 };
 
 }  // namespace hsim::app

@@ -13,6 +13,7 @@
 
 #include "common/units.hpp"
 #include "config/scenario_config.hpp"
+#include "debrief.hpp"
 #include "atomic_file.hpp"
 #include "gnuplot.hpp"
 #include "pilot/pilot.hpp"
@@ -380,6 +381,8 @@ nlohmann::json write_run_report(const std::string& dir, const LoadedSetup& setup
   }
   j["report_dir"] = dir;
   write_atomically(dir + "/summary.json", j.dump(2) + "\n");
+  // The debrief page (the plots it shows are those that were drawn).
+  write_debrief_page(dir, j);
   return j;
 }
 
@@ -419,7 +422,7 @@ void print_run_summary(std::ostream& os, const nlohmann::json& s, const rt::Exec
     os << fmt::format("inceptor events: {}\n", s["inceptors"]["events"].size());
   }
   os << fmt::format("\nrecorder: {} rows, {} dropped\nreport: {}/ (summary.json, {}history.csv, ship.png, approach.png, "
-                    "controls.png, helicopter.png, executive.png, latency.png, tasks.png)\n",
+                    "controls.png, helicopter.png, executive.png, latency.png, tasks.png, index.html)\n",
                     s["recorder"]["rows"].get<std::uint64_t>(), s["recorder"]["dropped"].get<std::uint64_t>(),
                     s["report_dir"].get<std::string>(), s.contains("events") ? "events.jsonl, " : "");
   if (s.contains("plot_errors")) os << "plot errors: " << s["plot_errors"].get<std::string>() << "\n";

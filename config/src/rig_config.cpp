@@ -333,6 +333,10 @@ RigFile read_rig(const Document& doc) {
     if (l.enabled) file.loading = std::move(l);
   }
   if (root.has("visual")) file.visual = read_visual(root.section("visual"));
+  if (auto s = root.optional_section("ios")) {
+    file.ios_token = s->string("token");
+    if (file.ios_token.size() < 8) s->fail("token", "must have at least 8 characters");
+  }
   doc.finish();
   return file;
 }

@@ -32,7 +32,7 @@ void AutopilotTask::step(const rt::TickContext& ctx) noexcept {
   PilotOut po;
   po.seq = ++seq_;
   po.t_sample_ns = ctx.release_time_ns;
-  if (!flies_) {
+  if (!flies_ && !s.autopilot_engaged) {
     po.stick = trim_.stick;  // hands off at the trim position
     io_.pilot_pub.publish(po);
     return;

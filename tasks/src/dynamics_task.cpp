@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include "afcs/afcs.hpp"
 #include "common/frames.hpp"
+#include "common/units.hpp"
 #include "mission/ship_relative.hpp"
 #include "rt/time.hpp"
 
@@ -14,6 +16,9 @@ namespace hsim::tasks {
 using frames::Vec3;
 
 namespace {
+// How fast an IOS's wind change is flown into: 1 m/s per second (about 2 kt/s).
+constexpr double kWindRate_mps2 = 1.0;
+
 void put(std::array<double, 3>& a, const Vec3& v) { a = {v.x(), v.y(), v.z()}; }
 void put(std::array<double, 4>& a, const frames::Quat& q) { a = {q.w(), q.x(), q.y(), q.z()}; }
 
@@ -53,9 +58,12 @@ DynamicsTask::DynamicsTask(const SimSetup& setup, Models models, const heli::Sta
       monitor_(setup.ship.monitor, 0.0),
       selector_(selection_params(setup), trim.stick),
       judge_({setup.scenario.on_deck_hold_s, setup.scenario.duration_s}),
-      wind_ned_mps_(mission::wind_ned_mps(setup.scenario.wind_from_deg, setup.scenario.wind_speed_kt)) {
+      wind_ned_mps_(mission::wind_ned_mps(setup.scenario.wind_from_deg, setup.scenario.wind_speed_kt)),
+      wind_target_ned_mps_(wind_ned_mps_) {
   wheel_count_ = std::min(models.contact.leg_count(), wheels_body_m_.size());
   for (std::size_t i = 0; i < wheel_count_; ++i) wheels_body_m_[i] = models.contact.leg(i).position_body_m;
+  for (const auto& leg : setup.gear) wheel_z_m_ = std::max(wheel_z_m_, leg.position_body_m.z());
+  last_stick_ = trim.stick;
   // Fixed storage, sized here (off the periodic path).
   if (io.inceptors_sub != nullptr) age_ = std::make_unique<hal::InputAgeMeter>(setup.inceptor_sources);
 }
@@ -105,10 +113,141 @@ ControlsOut DynamicsTask::controls(const mission::Selection& sel, const hal::Inc
     }
     c.hold_attitude = is->failsafe == hal::FailSafe::kHoldAttitude;
   }
+  c.afcs_modes = afcs_modes_;
+  c.afcs_failed = failures_.sas;
   return c;
 }
 
+void DynamicsTask::apply_commands(const rt::TickContext& ctx) noexcept {
+  InstructorLink& link = *io_.instructor;
+  const SimClock::Phase now = link.clock.at(ctx.tick);
+  const double t = static_cast<double>(now.sim_tick) * ctx.dt_s;
+  IosCommand c;
+  for (int i = 0; i < 4 && link.commands.pop(c); ++i) {
+    IosApplied a;
+    a.command = c;
+    a.tick = ctx.tick;
+    a.effective_tick = ctx.tick;
+    a.t_s = t;
+    switch (c.kind) {
+      case IosCommandKind::kFreeze:
+      case IosCommandKind::kRun:
+        a.effective_tick = link.clock.plan(c.kind == IosCommandKind::kFreeze, ctx.tick, &a.changed);
+        break;
+      case IosCommandKind::kRestart:
+        a.effective_tick = link.clock.plan_restart(ctx.tick);
+        break;
+      case IosCommandKind::kWind:
+        wind_target_ned_mps_ = mission::wind_ned_mps(c.a, c.b);
+        break;
+      case IosCommandKind::kShip:
+        // The ship's own autopilot turns and accelerates to them.
+        models_.ship.set_command({units::kt_to_mps(c.a), units::deg_to_rad(c.b)});
+        break;
+      case IosCommandKind::kAutopilot: {
+        PilotOut po;
+        po.stick = trim_.stick;
+        io_.pilot_sub.read(po);
+        a.changed = (c.a != 0.0) == selector_.human_in_control();
+        selector_.set_autopilot(c.a != 0.0, t, po.stick);
+        break;
+      }
+      case IosCommandKind::kAfcs:
+        afcs_modes_ = static_cast<std::uint32_t>(c.a) | kAfcsSetByIos;
+        break;
+      case IosCommandKind::kFailure: {
+        const bool on = c.b != 0.0;
+        const auto bit = [on](auto& mask, unsigned n) {
+          using M = std::remove_reference_t<decltype(mask)>;
+          mask = on ? static_cast<M>(mask | (1U << n)) : static_cast<M>(mask & ~(1U << n));
+        };
+        switch (static_cast<Failure>(static_cast<int>(c.a))) {
+          case Failure::kEngine: bit(failures_.engines, static_cast<unsigned>(c.c) - 1U); break;
+          case Failure::kAllEngines: failures_.engines = on ? (1U << setup_.aircraft.engines.count) - 1U : 0U; break;
+          case Failure::kSas: failures_.sas = on; break;
+          case Failure::kTailRotorDrive: failures_.tail_rotor_drive = on; break;
+          case Failure::kInceptor: {
+            const auto axis = static_cast<unsigned>(c.c);
+            if (on) held_stick_[axis] = last_stick_[axis];
+            bit(failures_.inceptor_axes, axis);
+            break;
+          }
+          case Failure::kCount: break;
+        }
+        break;
+      }
+    }
+    ios_seq_ = c.seq;
+    link.applied.push(a);
+  }
+}
+
+void DynamicsTask::apply_restart() noexcept {
+  Restart r;
+  io_.instructor->restart.read(r);
+  // Placed relative to the calm-water ship's spot (the frame the automatic
+  // pilot flies in, and the start's at time zero), not the heaving deck's.
+  const ship::ShipState& ss = models_.ship.state();
+  const frames::Quat qh(Eigen::AngleAxisd(ss.heading_rad, Vec3::UnitZ()));
+  const Vec3& spot = setup_.ship.deck.spot_ship_m;
+  Vec3 p = Vec3(ss.north_m, ss.east_m, 0.0) + qh * Vec3(spot.x() + r.rel_x_m, spot.y() + r.rel_y_m, 0.0);
+  p.z() = spot.z() - r.height_m - wheel_z_m_;
+  common::BodyKinematics& b = heli_state_.body;
+  b.position_ned_m = p;
+  b.velocity_ned_mps = Vec3(r.velocity_ned_mps[0], r.velocity_ned_mps[1], r.velocity_ned_mps[2]);
+  b.q_world_body = frames::Quat(r.q_world_body[0], r.q_world_body[1], r.q_world_body[2], r.q_world_body[3]);
+  b.omega_body_radps = Vec3(r.omega_body_radps[0], r.omega_body_radps[1], r.omega_body_radps[2]);
+  heli_state_.rotor = r.rotor;
+  contact_state_ = contact::ContactState{};
+  tracker_ = contact::LandingTracker{};
+  judge_ = mission::MissionJudge({setup_.scenario.on_deck_hold_s, setup_.scenario.duration_s});
+  trim_ = r.trim;
+  last_stick_ = r.trim.stick;
+  selector_.restart(r.trim.stick);
+  PilotOut po;
+  io_.pilot_sub.read(po);
+  pilot_seq_at_restart_ = po.seq;
+  AfcsOut ao;
+  io_.afcs_sub.read(ao);
+  afcs_seq_at_restart_ = ao.seq;
+  restarted_ = true;
+}
+
+void DynamicsTask::publish_frozen_state() noexcept {
+  SimState s;
+  io_.state_pub.read(s);
+  const common::BodyKinematics& b = heli_state_.body;
+  const common::DeckState deck = models_.ship.deck();
+  put_kinematics(s, deck);
+  s.rotor_speed_radps = heli_state_.rotor.speed_radps;
+  s.airspeed_mps = (b.velocity_ned_mps - wind_ned_mps_).norm();
+  s.radar_height_m =
+      mission::surface_below(b.point_position_ned(setup_.aircraft.main_rotor.hub_position_body_m), deck).radar_height_m;
+  s.legs_on_deck = 0;
+  s.ios_seq = ios_seq_;
+  s.t_publish_ns = rt::monotonic_now();
+  io_.state_pub.publish(s);
+}
+
 void DynamicsTask::step(const rt::TickContext& ctx) noexcept {
+  if (io_.instructor == nullptr) {
+    simulate(ctx);
+    return;
+  }
+  apply_commands(ctx);
+  const SimClock::Phase p = io_.instructor->clock.at(ctx.tick);
+  if (p.restarts != restarts_) {
+    restarts_ = p.restarts;
+    apply_restart();
+    if (p.frozen) publish_frozen_state();
+  }
+  if (p.frozen) return;
+  rt::TickContext c = ctx;
+  c.tick = p.sim_tick;
+  simulate(c);
+}
+
+void DynamicsTask::simulate(const rt::TickContext& ctx) noexcept {
   const double dt = ctx.dt_s;
   const double t = static_cast<double>(ctx.tick) * dt;
   const bool real_clock = ctx.wake_time_ns != ctx.release_time_ns || ctx.release_time_ns > 1'000'000'000'000LL;
@@ -117,6 +256,7 @@ void DynamicsTask::step(const rt::TickContext& ctx) noexcept {
   PilotOut po;
   po.stick = trim_.stick;
   io_.pilot_sub.read(po);
+  if (restarted_ && po.seq == pilot_seq_at_restart_) po.stick = trim_.stick;  // the pilot has not restarted yet
   hal::InceptorSample is;
   const bool have_inceptors = read_inceptors(is);
   const std::int64_t read_ns = real_clock ? rt::monotonic_now() : 0;
@@ -124,7 +264,14 @@ void DynamicsTask::step(const rt::TickContext& ctx) noexcept {
 
   // 2. Control selection.
   const mission::CockpitInput cockpit_in = have_inceptors ? cockpit(is) : mission::CockpitInput{};
-  const mission::Selection sel = selector_.step(t, po.stick, have_inceptors ? &cockpit_in : nullptr);
+  mission::Selection sel = selector_.step(t, po.stick, have_inceptors ? &cockpit_in : nullptr);
+  if (failures_.inceptor_axes != 0) {
+    // A failed inceptor axis stays where it was when it failed.
+    for (std::size_t a = 0; a < held_stick_.size(); ++a) {
+      if (((failures_.inceptor_axes >> a) & 1U) != 0) sel.stick[a] = held_stick_[a];
+    }
+  }
+  last_stick_ = sel.stick;
   std::uint64_t sample_seq = po.seq;
   std::int64_t rx_ns = read_ns;  // the automatic pilot's sample is read as it is made
   if (sel.from_inceptors) {
@@ -133,19 +280,26 @@ void DynamicsTask::step(const rt::TickContext& ctx) noexcept {
   }
   if (have_inceptors && read_ns != 0 && age_) age_->add(is, read_ns);
   io_.controls_pub.publish(controls(sel, have_inceptors ? &is : nullptr, ctx.tick));
-  if (read_ns != 0 && mono_at_t0_ns_.load(std::memory_order_relaxed) == 0) {
-    // The release of tick k is at t0 + k dt on the real clock.
+  if (read_ns != 0) {
+    // The release of simulated tick k is at t0 + k dt on the real clock,
+    // t0 moving on by the time spent frozen.
     mono_at_t0_ns_.store(ctx.release_time_ns - std::llround(t * 1e9), std::memory_order_relaxed);
   }
 
   // 3. The AFCS mix and the rigging.
   AfcsOut ao;
   io_.afcs_sub.read(ao);
+  if (restarted_) {
+    if (ao.seq == afcs_seq_at_restart_) ao = AfcsOut{};  // the AFCS has not restarted yet
+    else if (po.seq != pilot_seq_at_restart_) restarted_ = false;
+  }
   afcs::PilotInput pin;
   pin.stick = sel.stick;
   const std::array<double, 4> c = afcs::mix(setup_.afcs, pin, ao.trim, ao.series);
   heli::Inputs in;
   in.controls = heli::blade_angles(setup_.aircraft.rigging, {c[0], c[1], c[2], c[3]});
+  in.failed_engines = failures_.engines;
+  in.tail_rotor_drive_failed = failures_.tail_rotor_drive;
 
   // 4. The ship and its deck; ground effect from the surface below the hub;
   // contact with the deck, or with the sea (a ditching); the helicopter.
@@ -156,6 +310,12 @@ void DynamicsTask::step(const rt::TickContext& ctx) noexcept {
       mission::surface_below(body.point_position_ned(setup_.aircraft.main_rotor.hub_position_body_m), deck);
   in.env.height_above_surface_m = std::max(below.radar_height_m, 0.1);
   in.env.altitude_m = -body.position_ned_m.z();
+  if (wind_target_ned_mps_ != wind_ned_mps_) {
+    // An IOS's new wind: reached at kWindRate, never in a jump.
+    const Vec3 d = wind_target_ned_mps_ - wind_ned_mps_;
+    const double step = kWindRate_mps2 * dt;
+    wind_ned_mps_ = d.norm() <= step ? wind_target_ned_mps_ : Vec3(wind_ned_mps_ + d.normalized() * step);
+  }
   in.env.wind_ned_mps = wind_ned_mps_;
   const contact::Surface sea{contact::SurfaceKind::kSea, 0.0};
   const contact::ContactResult cr = models_.contact.evaluate(contact_state_, body, deck, sea, dt);
@@ -195,6 +355,11 @@ void DynamicsTask::step(const rt::TickContext& ctx) noexcept {
   s.pilot_phase = po.phase;
   s.heli_status = static_cast<int>(status);
   s.human_in_control = selector_.takeover().taken_over;
+  put(s.wind_ned_mps, wind_ned_mps_);
+  s.ios_seq = ios_seq_;
+  s.autopilot_engaged = !selector_.human_in_control();
+  s.failures = failures_;
+  s.afcs_modes = afcs_modes_;
   s.step_end_ns = real_clock ? rt::monotonic_now() : 0;
   s.step_cpu_ns = real_clock ? rt::thread_cpu_now() - cpu0_ns : 0;
   s.t_publish_ns = s.step_end_ns;
@@ -219,8 +384,7 @@ void DynamicsTask::step(const rt::TickContext& ctx) noexcept {
   if (m.finished && executive_ != nullptr) executive_->stop();
 }
 
-void DynamicsTask::assemble(SimState& s, const heli::Outputs& out, const common::DeckState& deck,
-                            const ship::MonitorOutput& mon, const contact::ContactResult& cr) const noexcept {
+void DynamicsTask::put_kinematics(SimState& s, const common::DeckState& deck) const noexcept {
   const common::BodyKinematics& b = heli_state_.body;
   put(s.pos_ned_m, b.position_ned_m);
   put(s.vel_ned_mps, b.velocity_ned_mps);
@@ -230,8 +394,21 @@ void DynamicsTask::assemble(SimState& s, const heli::Outputs& out, const common:
   s.roll_rad = e.roll_rad;
   s.pitch_rad = e.pitch_rad;
   s.heading_rad = e.yaw_rad;
-  s.airspeed_mps = out.airspeed_mps;
   s.climb_rate_mps = -b.velocity_ned_mps.z();
+  const mission::ShipRelative r = mission::ship_relative(b, deck, models_.ship.state(), setup_.ship.deck.spot_ship_m,
+                                                         {wheels_body_m_.data(), wheel_count_});
+  put(s.rel_pos_m, r.rel_pos_m);
+  put(s.rel_vel_mps, r.rel_vel_mps);
+  s.wheel_height_over_deck_m = r.wheel_height_over_deck_m;
+  put(s.mean_rel_pos_m, r.mean_rel_pos_m);
+  put(s.mean_rel_vel_mps, r.mean_rel_vel_mps);
+  s.wheel_height_over_mean_deck_m = r.wheel_height_over_mean_deck_m;
+}
+
+void DynamicsTask::assemble(SimState& s, const heli::Outputs& out, const common::DeckState& deck,
+                            const ship::MonitorOutput& mon, const contact::ContactResult& cr) const noexcept {
+  put_kinematics(s, deck);
+  s.airspeed_mps = out.airspeed_mps;
   s.rotor_azimuth_rad = out.azimuth_rad;
   s.rotor_speed_radps = out.rotor_speed_radps;
   s.blade_count = setup_.aircraft.main_rotor.blade_count;
@@ -260,14 +437,6 @@ void DynamicsTask::assemble(SimState& s, const heli::Outputs& out, const common:
   s.deck_heave_rate_mps = mon.heave_rate_mps;
   s.deck_energy_index = mon.energy_index;
   s.deck_cue = mon.cue;
-  const mission::ShipRelative r =
-      mission::ship_relative(b, deck, ss, setup_.ship.deck.spot_ship_m, {wheels_body_m_.data(), wheel_count_});
-  put(s.rel_pos_m, r.rel_pos_m);
-  put(s.rel_vel_mps, r.rel_vel_mps);
-  s.wheel_height_over_deck_m = r.wheel_height_over_deck_m;
-  put(s.mean_rel_pos_m, r.mean_rel_pos_m);
-  put(s.mean_rel_vel_mps, r.mean_rel_vel_mps);
-  s.wheel_height_over_mean_deck_m = r.wheel_height_over_mean_deck_m;
   s.legs_on_deck = static_cast<int>(cr.legs_on_deck);
   s.legs_total = static_cast<int>(cr.leg_count);
   s.ditching = cr.ditching;

@@ -57,10 +57,11 @@ MotionTask::MotionTask(const config::MotionConfig& c, double tick_s, bool open_l
 }
 
 void MotionTask::step(const rt::TickContext& ctx) noexcept {
-  run(false, real_clock_ ? rt::monotonic_now() : ctx.release_time_ns);
+  const bool frozen = io_.clock != nullptr && io_.clock->at(ctx.tick).frozen;
+  run(false, real_clock_ ? rt::monotonic_now() : ctx.release_time_ns, frozen);
 }
 
-const motion::MotionOutput& MotionTask::run(bool quit, std::int64_t now_ns) noexcept {
+const motion::MotionOutput& MotionTask::run(bool quit, std::int64_t now_ns, bool frozen) noexcept {
   SimState s;
   const std::uint64_t n = io_.state_sub.read(s);
   motion::MotionInput& in = in_;
@@ -73,7 +74,9 @@ const motion::MotionOutput& MotionTask::run(bool quit, std::int64_t now_ns) noex
     in.vehicle.alpha_body_radps2 = Vec3(s.alpha_body_radps2[0], s.alpha_body_radps2[1], s.alpha_body_radps2[2]);
   }
   in.command.power = true;
-  in.command.engage = cfg_.engage_at_start && !quit;
+  // Frozen: park (pause), and release engage so that a run engages again.
+  in.command.engage = cfg_.engage_at_start && !quit && !frozen;
+  in.command.pause = frozen;
   in.command.quit = quit;
   const motion::SafetyState before = drive_.output().state;
   // A platform that stopped answering while driven: park it (it may still

@@ -26,6 +26,24 @@ afcs::Sensors SasTask::sensors(const SimState& s) noexcept {
   return sen;
 }
 
+void SasTask::restart(const Restart& r) noexcept {
+  trim_stick_ = r.trim.stick;
+  afcs::PilotInput pin;
+  pin.stick = trim_stick_;
+  st_ = afcs::initial_state(params_, pin, afcs::Sensors{});
+}
+
+afcs::ModeRequest SasTask::modes_of(std::uint32_t bits) noexcept {
+  afcs::ModeRequest m;
+  m.sas = (bits & kAfcsSas) != 0;
+  m.attitude_hold = (bits & kAfcsAttitude) != 0;
+  m.altitude_hold = (bits & kAfcsAltitude) != 0;
+  m.altitude_radar = (bits & kAfcsRadarAltitude) != 0;
+  m.heading_hold = (bits & kAfcsHeading) != 0;
+  m.airspeed_hold = (bits & kAfcsAirspeed) != 0;
+  return m;
+}
+
 void SasTask::step(const rt::TickContext& ctx) noexcept {
   SimState s;
   if (io_.state_sub.read(s) == 0) return;
@@ -37,7 +55,16 @@ void SasTask::step(const rt::TickContext& ctx) noexcept {
   // inceptor fail-safe "hold_attitude" engages the attitude hold.
   afcs::PilotInput pin;
   pin.stick = c.stick;
-  afcs::ModeRequest modes = modes_;
+  if (c.afcs_failed) {
+    // The computer has failed: the series actuators centre, the parallel
+    // trim stays where it was.
+    AfcsOut ao;
+    ao.seq = ++seq_;
+    ao.trim = st_.trim;
+    io_.afcs_pub.publish(ao);
+    return;
+  }
+  afcs::ModeRequest modes = (c.afcs_modes & kAfcsSetByIos) != 0 ? modes_of(c.afcs_modes) : modes_;
   if (c.human_in_control) {
     pin.trim_release = c.trim_release;
     pin.beep = c.beep;

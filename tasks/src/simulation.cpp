@@ -61,7 +61,7 @@ Simulation::Simulation(const SimSetup& setup) : setup_(setup), heli_(setup.aircr
   dynamics_ = std::make_unique<DynamicsTask>(
       setup_, DynamicsTask::Models{heli_, contact_, *ship_}, start_state, pilot_trim_, loader_device,
       DynamicsTask::Io{d.pilot, d.afcs, setup_.inceptors, loading_ ? &d.loader_inceptor : nullptr, d.controls, d.state,
-                       d.mission, recorder_});
+                       d.mission, recorder_, &instructor_});
   sas_ = std::make_unique<SasTask>(setup_.afcs, setup_.afcs_modes, pilot_trim_.stick,
                                    SasTask::Io{d.state, d.controls, d.afcs});
   autopilot_ = std::make_unique<AutopilotTask>(setup_.pilot, pilot_trim_, setup_.scenario.autopilot,
@@ -77,7 +77,7 @@ Simulation::Simulation(const SimSetup& setup) : setup_(setup), heli_(setup.aircr
   }
   if (setup_.motion) {
     motion_ = std::make_unique<MotionTask>(*setup_.motion, setup_.dt_s, setup_.rig_links,
-                                           MotionTask::Io{d.state, d.motion_report});
+                                           MotionTask::Io{d.state, d.motion_report, &instructor_.clock});
   }
 
   PilotOut po;
@@ -95,6 +95,58 @@ Simulation::Simulation(const SimSetup& setup) : setup_(setup), heli_(setup.aircr
       if (rt::Task* t = task_of(id); t != nullptr && !storm) storm = std::make_unique<StormTask>(*t, id, setup_.test_faults);
     }
   }
+  // The model tasks besides dynamics hold while frozen and restart at a
+  // restart's boundary (tasks/instructor.hpp).
+  const auto gate = [&](TaskId id, Restartable* r) {
+    const auto i = static_cast<std::size_t>(id);
+    rt::Task* t = storms_[i] ? storms_[i].get() : task_of(id);
+    gates_[i] = std::make_unique<FrozenGate>(*t, r, instructor_);
+  };
+  gate(TaskId::kSas, sas_.get());
+  gate(TaskId::kAutopilot, autopilot_.get());
+}
+
+std::string Simulation::prepare_restart(const RestartRequest& rq, Restart& out) const {
+  SimState s;
+  if (data_.state.read(s) == 0) return "the simulation has not started yet";
+  const config::ScenarioConfig& sc = setup_.scenario;
+  double wheel_z = 0.0;
+  for (const auto& leg : setup_.gear) wheel_z = std::max(wheel_z, leg.position_body_m.z());
+  const double rel_x = rq.to_start ? sc.start_x_m : rq.rel_x_m;
+  const double rel_y = rq.to_start ? sc.start_y_m : rq.rel_y_m;
+  const double height = rq.to_start ? sc.start_height_m : rq.height_m;
+  const double cg_down = setup_.ship.deck.spot_ship_m.z() - height - wheel_z;  // over the calm-water deck
+  heli::TrimTarget target;
+  target.speed_kt = units::mps_to_kt(s.ship_speed_mps) + (rq.to_start ? sc.start_speed_kt : 0.0);
+  target.altitude_m = -cg_down;
+  target.heading_rad = s.ship_heading_rad;
+  target.wind_ned_mps = Vec3(s.wind_ned_mps[0], s.wind_ned_mps[1], s.wind_ned_mps[2]);
+  if (!rq.to_start) {
+    // Hovering close to the deck or the sea: trimmed in its ground effect.
+    const ship::DeckParams& d = setup_.ship.deck;
+    const bool over_deck = rel_x >= d.x_aft_m && rel_x <= d.x_fwd_m && std::abs(rel_y) <= d.half_width_m;
+    const double hub_above_cg = -setup_.aircraft.main_rotor.hub_position_body_m.z();
+    target.height_above_surface_m = (over_deck ? height + wheel_z : -cg_down) + hub_above_cg;
+  }
+  heli::TrimOptions topt;
+  topt.dt_s = setup_.dt_s;
+  const heli::TrimResult tr = heli::trim(heli_, target, topt);
+  if (!tr.converged) {
+    return fmt::format("cannot trim {:.0f} kt at {:.0f} m: {}", target.speed_kt, target.altitude_m, tr.message);
+  }
+  out = Restart{};
+  const common::BodyKinematics& b = tr.state.body;
+  out.velocity_ned_mps = {b.velocity_ned_mps.x(), b.velocity_ned_mps.y(), b.velocity_ned_mps.z()};
+  out.q_world_body = {b.q_world_body.w(), b.q_world_body.x(), b.q_world_body.y(), b.q_world_body.z()};
+  out.omega_body_radps = {b.omega_body_radps.x(), b.omega_body_radps.y(), b.omega_body_radps.z()};
+  out.rotor = tr.state.rotor;
+  out.trim.stick = {tr.pilot.long_cyclic, tr.pilot.lat_cyclic, tr.pilot.collective, tr.pilot.pedal};
+  out.trim.pitch_rad = tr.pitch_rad;
+  out.trim.roll_rad = tr.roll_rad;
+  out.rel_x_m = rel_x;
+  out.rel_y_m = rel_y;
+  out.height_m = height;
+  return {};
 }
 
 rt::Task* Simulation::task_of(TaskId id) const noexcept {
@@ -122,7 +174,9 @@ std::vector<rt::ScheduledTask> Simulation::schedule() {
       case TaskId::kLoading: r.spec.divisor = loading_->divisor(); break;
       default: break;
     }
-    if (const auto& storm = storms_[static_cast<std::size_t>(row.id)]; storm) r.task = storm.get();
+    const auto i = static_cast<std::size_t>(row.id);
+    if (storms_[i]) r.task = storms_[i].get();
+    if (gates_[i]) r.task = gates_[i].get();
     if (r.spec.offset >= r.spec.divisor) r.spec.offset = 0;
     rows.push_back(r);
   }

@@ -190,3 +190,20 @@ TEST(RigConfig, DefaultRigNeedsNoDevice) {
 
 }  // namespace
 }  // namespace hsim
+
+TEST(RigConfig, TheIosTokenComesFromItsSectionAndMustNotBeShort) {
+  using hsim::config::load_rig_file_from_string;
+  EXPECT_EQ(load_rig_file_from_string("[ios]\ntoken = \"deck-0815-lso\"\n", "rig.toml").ios_token, "deck-0815-lso");
+  EXPECT_EQ(load_rig_file_from_string("", "rig.toml").ios_token, "");
+  try {
+    load_rig_file_from_string("[rig]\nname = \"r\"\n\n[ios]\ntoken = \"short\"\n", "rig.toml");
+    FAIL() << "a 5-character token was accepted";
+  } catch (const hsim::config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("rig.toml:5"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("token"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("at least 8 characters"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(load_rig_file_from_string("[ios]\ntoken = \"long-enough\"\nport = 8080\n", "rig.toml"),
+               hsim::config::ConfigError)
+      << "an unknown key in [ios]";
+}

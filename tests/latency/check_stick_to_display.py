@@ -96,5 +96,6 @@ with tempfile.TemporaryDirectory() as tmp:
     with open(os.path.join(rep, "latency.md")) as f:
         md = f.read()
     check(f"| all | {j['steps_detected']} |" in md, "the page carries the probe's figures")
-    check(os.path.isfile(os.path.join(rep, "index.html")), "index.html")
+    check(os.path.isfile(os.path.join(rep, "latency.html")), "latency.html")
+    check(os.path.isfile(os.path.join(rep, "index.html")), "index.html (the run's debrief page, linking latency.html)")
 print("stick-to-display JSON consistent")

@@ -32,19 +32,21 @@ CASES = {
 }
 
 # Recorded with --record (see the module text): history.csv, summary.json (filtered).
+# Re-recorded when history.csv gained its last column, ios_seq (the last instructor's command
+# applied; 0 here): the files without it hash as before, and the summaries are unchanged.
 EXPECTED = {
-    "port-quarter-12kt": ("f5abbc0cb400652e2b839b1e289c28e84590d6e21cd96ec645c122dcc8c1e8d6",
-                          "3314ed9604d205c09b7bb21fd67856e14e3b9028671c85cd15b14f8eea2352fc"),
-    "port-quarter-anchor": ("b11773865f00c4ba41f02298ac348348ece141d4f6a1917dcb8a4b55528dbdd7",
-                            "fc7453b00148d485d3e6a968536f04596123b074121cb7e2f3e195ba22f6c39a"),
-    "stern-12kt": ("7d45896d4b0caaf490f03d9af57e371e1546523fc22b303150d8efac70ebd807",
-                   "a1eadfded54cd6d62494f95ec42aada260bf8d2bcda965da6c8f2e99c219789b"),
-    "stern-anchor": ("eecc3ad3885a334fc5968e5b29ac42868d9c235090d369799d15ce8882334963",
-                     "6a168594c279a976d2ad58421817f8fc5eb63feec6dbb415e1b8086dfddd0aea"),
-    "rig-tasks": ("84e16871c66d39f0774fc01852cb1180bc6f52d9ea8686086396f0d5aa468548",
-                  "20d4c93ee92ab7b6efa32303d6322085ec0f6c2e1145d8d1159f3adc00abd77d"),
-    "autopilot-off": ("e7e373aa7736d63b216cc2159b63e767ec6a239a158e7776afca9a12d3a70ab8",
-                      "0f00d917b090cb94176c6359ef6457c7ff98a45b720dcdf661e2268550257cc6"),
+    "port-quarter-12kt": ("e1113484e3e677d2dfeeca9f9a0e7313b1ab38619bc01e23f1fb97bd99a637ad",
+                         "3314ed9604d205c09b7bb21fd67856e14e3b9028671c85cd15b14f8eea2352fc"),
+    "port-quarter-anchor": ("a797ae661387207d0875e17255310eb1c12722b6473367a75f3009e3b76d5553",
+                           "fc7453b00148d485d3e6a968536f04596123b074121cb7e2f3e195ba22f6c39a"),
+    "stern-12kt": ("a7d878fb000340e8965712c314313accd996b163e388e906f10e3c2dd9653bf9",
+                  "a1eadfded54cd6d62494f95ec42aada260bf8d2bcda965da6c8f2e99c219789b"),
+    "stern-anchor": ("6ef5a799be18408699a52c4510e450f342cf881d71ed17c19399194b849d47fb",
+                    "6a168594c279a976d2ad58421817f8fc5eb63feec6dbb415e1b8086dfddd0aea"),
+    "rig-tasks": ("9a9ebc2eeb2a7978d15c6057c4ae402a87c38eaa02f06d1d1b27cdeeb9fcdfc0",
+                 "20d4c93ee92ab7b6efa32303d6322085ec0f6c2e1145d8d1159f3adc00abd77d"),
+    "autopilot-off": ("e52fd899c563bd207d1c8d4b0033ebcaa95a3122dd41301cb862a6482da78a8e",
+                     "0f00d917b090cb94176c6359ef6457c7ff98a45b720dcdf661e2268550257cc6"),
 }
 
 

@@ -135,18 +135,31 @@ TEST(AfcsOnHelicopter, HoldsKeepAltitudeAndHeadingAt80kt) {
 }
 
 namespace {
-// Forwards to the dynamics task and opens/closes the allocation window inside it.
+// Forwards to the dynamics task and opens/closes the allocation window
+// inside it. Inside the window it also gives the IOS's commands as an
+// instructor would (freeze at 2000, run at 3000, a new wind at 4000).
 class Arming final : public rt::Task {
  public:
-  explicit Arming(rt::Task* inner) : inner_(inner) {}
+  Arming(rt::Task* inner, tasks::InstructorLink& ios) : inner_(inner), ios_(ios) {}
   void step(const rt::TickContext& ctx) noexcept override {
     if (ctx.tick == 100) rt::alloc_counter::arm();
+    tasks::IosCommand c;
+    c.seq = static_cast<std::uint32_t>(ctx.tick / 1000);
+    if (ctx.tick == 2000) c.kind = tasks::IosCommandKind::kFreeze;
+    if (ctx.tick == 3000) c.kind = tasks::IosCommandKind::kRun;
+    if (ctx.tick == 4000) {
+      c.kind = tasks::IosCommandKind::kWind;
+      c.a = 270.0;
+      c.b = 25.0;
+    }
+    if (ctx.tick == 2000 || ctx.tick == 3000 || ctx.tick == 4000) ios_.commands.push(c);
     inner_->step(ctx);
     if (ctx.tick == 10'100) rt::alloc_counter::disarm();
   }
 
  private:
   rt::Task* inner_;
+  tasks::InstructorLink& ios_;
 };
 }  // namespace
 
@@ -161,10 +174,15 @@ tasks::SimSetup periodic_path_setup() {
 // from tick 100 to 10,100 (inside the dynamics task, so every task of those
 // ticks runs inside the window).
 std::uint64_t allocations_over_10000_ticks(tasks::Simulation& sim, std::size_t& table_size) {
-  Arming arming(test::dynamics_task(sim));
+  Arming arming(test::dynamics_task(sim), sim.instructor());
   rt::alloc_counter::reset();
   table_size = test::run_schedule(sim, 10'200, &arming);
   rt::alloc_counter::disarm();
+  // The commands were applied: frozen from 2016 to 3016, the wind's number last.
+  EXPECT_EQ(sim.instructor().clock.frozen_ticks(10'200), 1000u);
+  tasks::SimState s;
+  sim.state().read(s);
+  EXPECT_EQ(s.ios_seq, 4u);
   return rt::alloc_counter::allocations();
 }
 }  // namespace
@@ -180,7 +198,8 @@ TEST(SimulationPeriodicPath, TenThousandTicksOfTheWholeSimulationAllocateNothing
 TEST(SimulationPeriodicPath, MotionAndLoadingTasksAllocateNothing) {
   // Both rig tasks with their UDP links open on loopback (nobody listening:
   // sends fail and are counted, polls find nothing). 26 s of simulated time
-  // take the platform through Standby, Engaging (5 s) and Engaged.
+  // take the platform through Standby, Engaging (5 s) and Engaged, and with
+  // the IOS's freeze through a park and an engage again.
   tasks::SimSetup s = periodic_path_setup();
   s.motion = config::MotionConfig{};
   s.motion->output.port = 5698;
@@ -195,7 +214,8 @@ TEST(SimulationPeriodicPath, MotionAndLoadingTasksAllocateNothing) {
   tasks::MotionReport m;
   ASSERT_NE(sim.motion_report()->read(m), 0u);
   EXPECT_EQ(m.state, motion::SafetyState::kEngaged);
-  EXPECT_GT(m.engaged_s, 15.0);
+  // Engaged from about 6 s, parked by the freeze (5.2 to 7.8 s) and engaged again (5 s).
+  EXPECT_GT(m.engaged_s, 12.0);
   EXPECT_GT(m.frames_sent + m.send_errors, 0u);
   EXPECT_EQ(m.watchdog_parks, 0u) << "the dynamics publishes every tick: the watchdog must not trip";
   tasks::LoadingReport l;

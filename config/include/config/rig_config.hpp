@@ -19,6 +19,7 @@ struct RigFile {
   std::optional<MotionConfig> motion;
   std::optional<LoadingConfig> loading;
   std::optional<VisualConfig> visual;  // the [visual] section, when the file has one
+  std::string ios_token;               // [ios] token: what the instructor's page requires (hsim run --ios)
 };
 RigFile load_rig_file(const std::string& path);
 RigFile load_rig_file_from_string(const std::string& text, const std::string& virtual_path);

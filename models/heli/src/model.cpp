@@ -272,7 +272,7 @@ void Model::derivatives(const State& x, const Inputs& in, double rho, double /*s
   inflow_rates(ev, rl, d, out);
   const TailRotorLoads tr = tail_rotor(x, in, ev, d);
   const AirframeLoads af = airframe(ev);
-  const EngineTorques en = engines(x, ev, d);
+  const EngineTorques en = engines(x, in, ev, d);
   const Accelerations acc = coupled_solve(x, in, ev, rl, tr, af, en, d);
   if (out != nullptr) fill_outputs(x, ev, rl, tr, en, acc, *out);
 }
@@ -570,6 +570,14 @@ void Model::inflow_rates(const Eval& ev, const RotorLoads& rl, Derivative& d, Ou
 // Tail rotor (Bailey 1941, NACA Report 716), anti-torque direction n.
 Model::TailRotorLoads Model::tail_rotor(const State& x, const Inputs& in, const Eval& ev, Derivative& d) const noexcept {
   const TailRotor& tr = p_.tail_rotor;
+  if (in.tail_rotor_drive_failed) {
+    // The shaft is broken: the tail rotor stops driving and loading the
+    // transmission; its inflow dies away.
+    d.v(kTail) = -x.rotor.tail_inflow / tr.inflow_time_constant_s;
+    TailRotorLoads none;
+    none.force_body_N = Vec3::Zero();
+    return none;
+  }
   const double omega_tr = tr.speed_ratio * ev.big_omega;
   const double omega_r_tr = std::max(omega_tr * tr.radius_m, 1.0);
   const Vec3 v_tr = ev.v_air + ev.omega.cross(tr.position_body_m);
@@ -638,7 +646,7 @@ Model::AirframeLoads Model::airframe(const Eval& ev) const noexcept {
 
 // Engines and governor: the torque the engines deliver, their lags, and the
 // governor's integrator.
-Model::EngineTorques Model::engines(const State& x, const Eval& ev, Derivative& d) const noexcept {
+Model::EngineTorques Model::engines(const State& x, const Inputs& in, const Eval& ev, Derivative& d) const noexcept {
   const MainRotor& m = p_.main_rotor;
   const Engines& en = p_.engines;
   const double big_omega = ev.big_omega;
@@ -646,18 +654,25 @@ Model::EngineTorques Model::engines(const State& x, const Eval& ev, Derivative& 
   const double omega_err = m.omega_nominal_radps - big_omega;
   t.q_cmd = en.governor_kp_Nmsprad * omega_err + en.governor_ki_Nmprad * x.rotor.governor_integral_rad;
   const double q_max_each = en.max_power_W / std::max(big_omega, 0.1 * m.omega_nominal_radps);
-  const double q_cmd_each = std::clamp(t.q_cmd / en.count, 0.0, q_max_each);
+  // The governor's demand is shared by the engines that work.
+  int working = en.count;
+  for (int k = 0; k < en.count; ++k) {
+    if (((in.failed_engines >> k) & 1U) != 0) --working;
+  }
+  const double q_cmd_each = working > 0 ? std::clamp(t.q_cmd / working, 0.0, q_max_each) : 0.0;
   for (int k = 0; k < kMaxEngines; ++k) {
     const auto u = static_cast<std::size_t>(k);
     if (k < en.count) {
-      d.v(kEngine + k) = (q_cmd_each - x.rotor.engine_torque_Nm[u]) / en.time_constant_s;
+      const double target = ((in.failed_engines >> k) & 1U) != 0 ? 0.0 : q_cmd_each;
+      d.v(kEngine + k) = (target - x.rotor.engine_torque_Nm[u]) / en.time_constant_s;
       t.q_eng += x.rotor.engine_torque_Nm[u];
     } else {
       d.v(kEngine + k) = 0.0;
     }
   }
-  // Integrator anti-windup: hold while the command is saturated the same way.
-  const bool sat_hi = t.q_cmd / en.count >= q_max_each && omega_err > 0;
+  // Integrator anti-windup: hold while the command is saturated the same way
+  // (and while no engine works).
+  const bool sat_hi = (working == 0 || t.q_cmd / working >= q_max_each) && omega_err > 0;
   const bool sat_lo = t.q_cmd <= 0.0 && omega_err < 0;
   d.v(kGov) = (sat_hi || sat_lo) ? 0.0 : omega_err;
   return t;

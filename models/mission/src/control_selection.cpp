@@ -29,8 +29,36 @@ Selection ControlSelector::step(double t_s, const Stick& autopilot_stick, const 
       out.from_inceptors = true;
     }
   }
+  if (takeover_.taken_over && cockpit == nullptr) {
+    // Taken over by the instructor with no cockpit inceptor: the sticks hold.
+    out.stick = flown_;
+  }
+  if (handing_back_ && !takeover_.taken_over) {
+    const double fade = p_.takeover_fade_s > 0.0 ? std::max(0.0, 1.0 - (t_s - back_time_s_) / p_.takeover_fade_s) : 0.0;
+    for (std::size_t a = 0; a < kAxes; ++a) out.stick[a] += fade * back_offset_[a];
+    if (fade <= 0.0) handing_back_ = false;
+  }
   out.human_in_control = human_in_control();
+  last_ = out.stick;
   return out;
+}
+
+void ControlSelector::set_autopilot(bool engaged, double t_s, const Stick& autopilot_stick) noexcept {
+  if (!engaged) {
+    if (human_in_control()) return;
+    takeover_ = {true, t_s, kInstructorAxis};
+    flown_ = last_;
+    takeover_offset_ = {};
+    handing_back_ = false;
+    return;
+  }
+  if (!human_in_control()) return;
+  p_.autopilot = true;
+  takeover_ = {};
+  rest_seen_ = {};  // a human's stick rests where it is now
+  handing_back_ = true;
+  back_time_s_ = t_s;
+  for (std::size_t a = 0; a < kAxes; ++a) back_offset_[a] = last_[a] - autopilot_stick[a];
 }
 
 void ControlSelector::watch_for_takeover(double t_s, const Stick& autopilot_stick, const CockpitInput& in) noexcept {

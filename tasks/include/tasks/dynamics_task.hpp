@@ -34,6 +34,7 @@
 #include "ship/deck_monitor.hpp"
 #include "ship/ship_model.hpp"
 #include "tasks/history.hpp"
+#include "tasks/instructor.hpp"
 #include "tasks/messages.hpp"
 #include "tasks/sim_setup.hpp"
 
@@ -50,6 +51,7 @@ class DynamicsTask final : public rt::Task {
     rt::Latest<SimState>& state_pub;
     rt::Latest<MissionStatus>& mission_pub;
     HistoryRecorder& history_pub;
+    InstructorLink* instructor = nullptr;  // the IOS's commands (drained at the start of each step) and the clock; null: none
   };
   // The models the step advances; they outlive the task.
   struct Models {
@@ -63,6 +65,8 @@ class DynamicsTask final : public rt::Task {
                std::uint8_t loader_device, Io io);
   DynamicsTask(SimSetup&&, Models, const heli::State&, const pilot::Trim&, std::uint8_t, Io) = delete;
 
+  // Drains the IOS's commands, then simulates one tick unless the clock is
+  // frozen (tasks/instructor.hpp).
   void step(const rt::TickContext& ctx) noexcept override;
 
   // Stops `ex` when the mission is over (null: never).
@@ -78,9 +82,20 @@ class DynamicsTask final : public rt::Task {
  private:
   // The rig's sample completed with the loader's (hal::fill_missing). False
   // while neither has published.
+  void simulate(const rt::TickContext& ctx) noexcept;
+  // At most a few commands per tick, each recorded in `instructor->applied`.
+  void apply_commands(const rt::TickContext& ctx) noexcept;
+  // The IOS's reset or reposition, at its boundary: the aircraft placed
+  // relative to the deck where it is now, contact, landing and mission anew.
+  void apply_restart() noexcept;
+  // While frozen, after a restart: the newest state with the aircraft where
+  // it now is (for the visual system and the IOS; the models do not move).
+  void publish_frozen_state() noexcept;
   bool read_inceptors(hal::InceptorSample& is) const noexcept;
   mission::CockpitInput cockpit(const hal::InceptorSample& is) const noexcept;
   ControlsOut controls(const mission::Selection& sel, const hal::InceptorSample* is, std::uint64_t tick) const noexcept;
+  // The aircraft's position, attitude and velocity, and where it is relative to the ship.
+  void put_kinematics(SimState& s, const common::DeckState& deck) const noexcept;
   void assemble(SimState& s, const heli::Outputs& out, const common::DeckState& deck, const ship::MonitorOutput& mon,
                 const contact::ContactResult& cr) const noexcept;
 
@@ -97,6 +112,18 @@ class DynamicsTask final : public rt::Task {
   mission::ControlSelector selector_;
   mission::MissionJudge judge_;
   frames::Vec3 wind_ned_mps_;
+  frames::Vec3 wind_target_ned_mps_;  // an IOS's wind, reached at kWindRate
+  std::uint32_t ios_seq_ = 0;         // the last IOS command applied
+  std::uint32_t restarts_ = 0;        // restarts applied (SimClock::Phase::restarts)
+  // After a restart, until the automatic pilot and the AFCS have published
+  // from their own restart: the new trim stick, no AFCS inputs.
+  bool restarted_ = false;
+  std::uint64_t pilot_seq_at_restart_ = 0, afcs_seq_at_restart_ = 0;
+  FailureState failures_;
+  std::array<double, 4> held_stick_{};  // the inceptor axes a failure holds
+  std::array<double, 4> last_stick_{};  // the stick the previous step flew
+  std::uint32_t afcs_modes_ = 0;        // the IOS's AFCS modes (AfcsBits), 0: the scenario's
+  double wheel_z_m_ = 0.0;              // the lowest wheel below the CG (body z)
   std::array<frames::Vec3, contact::kMaxLegs> wheels_body_m_{};
   std::size_t wheel_count_ = 0;
   std::unique_ptr<hal::InputAgeMeter> age_;  // with inceptors only

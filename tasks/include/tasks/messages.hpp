@@ -10,6 +10,7 @@
 #include "mission/judge.hpp"
 #include "motion/motion_system.hpp"
 #include "ship/deck_monitor.hpp"
+#include "tasks/instructor.hpp"
 
 namespace hsim::tasks {
 
@@ -78,6 +79,12 @@ struct SimState {
   int pilot_phase = 0;
   int heli_status = 0;
   bool human_in_control = false;  // a human took over from the automatic pilot
+  // The air and the instructor.
+  std::array<double, 3> wind_ned_mps{};  // the wind the step flew in (an IOS's change ramps in)
+  std::uint32_t ios_seq = 0;             // the last IOS command applied (0: none)
+  bool autopilot_engaged = false;        // the automatic pilot's stick flies (not dropped, not taken over)
+  FailureState failures;                 // an instructor's failures in force
+  std::uint32_t afcs_modes = 0;          // the IOS's AFCS modes (AfcsBits; 0: the scenario's)
 };
 static_assert(std::is_trivially_copyable_v<SimState>);
 
@@ -101,6 +108,8 @@ struct ControlsOut {
   bool trim_release = false;           // cyclic force-trim release held
   std::array<std::int8_t, 2> beep{};   // 4-way beep trim: fwd(+)/aft, right(+)/left
   bool hold_attitude = false;          // inceptor fail-safe "hold_attitude" is active
+  std::uint32_t afcs_modes = 0;        // the IOS's AFCS modes (AfcsBits, with kAfcsSetByIos); 0: the scenario's
+  bool afcs_failed = false;            // an instructor's SAS failure: the AFCS computer gives nothing
 };
 static_assert(std::is_trivially_copyable_v<ControlsOut>);
 

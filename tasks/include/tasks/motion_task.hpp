@@ -11,6 +11,7 @@
 #include "motion/motion_system.hpp"
 #include "rt/executive.hpp"
 #include "rt/latest.hpp"
+#include "tasks/instructor.hpp"
 #include "tasks/messages.hpp"
 
 namespace hsim::tasks {
@@ -20,6 +21,7 @@ class MotionTask final : public rt::Task {
   struct Io {
     const rt::Latest<SimState>& state_sub;
     rt::Latest<MotionReport>& motion_report_pub;
+    const SimClock* clock = nullptr;  // frozen (an IOS's freeze): the platform parks, and engages again on run
   };
   // `open_link`: open the UDP output (real clock); without it the drive runs
   // and sends nothing. Throws std::runtime_error if the link cannot open or
@@ -30,7 +32,7 @@ class MotionTask final : public rt::Task {
 
   // One drive step: the newest vehicle state (if any), the operator command,
   // the output frame. `quit` asks for a soft park and Off.
-  const motion::MotionOutput& run(bool quit, std::int64_t now_ns) noexcept;
+  const motion::MotionOutput& run(bool quit, std::int64_t now_ns, bool frozen = false) noexcept;
 
   // After the executive has stopped: runs the drive on the real clock with a
   // quit request until the platform is parked and off, at most `max_wait_s`.

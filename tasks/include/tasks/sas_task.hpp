@@ -8,11 +8,12 @@
 #include "afcs/afcs.hpp"
 #include "rt/executive.hpp"
 #include "rt/latest.hpp"
+#include "tasks/instructor.hpp"
 #include "tasks/messages.hpp"
 
 namespace hsim::tasks {
 
-class SasTask final : public rt::Task {
+class SasTask final : public rt::Task, public Restartable {
  public:
   struct Io {
     const rt::Latest<SimState>& state_sub;
@@ -23,6 +24,10 @@ class SasTask final : public rt::Task {
           Io io) noexcept;
 
   void step(const rt::TickContext& ctx) noexcept override;
+  // The IOS's reset or reposition: the AFCS starts again from the new trim.
+  void restart(const Restart& r) noexcept override;
+  // The IOS's AFCS modes (AfcsBits) as a mode request.
+  static afcs::ModeRequest modes_of(std::uint32_t bits) noexcept;
 
   // The AFCS's sensors in a state.
   static afcs::Sensors sensors(const SimState& s) noexcept;

@@ -19,6 +19,7 @@
 #include "tasks/data_path.hpp"
 #include "tasks/dynamics_task.hpp"
 #include "tasks/history.hpp"
+#include "tasks/instructor.hpp"
 #include "tasks/loading_task.hpp"
 #include "tasks/motion_task.hpp"
 #include "tasks/sas_task.hpp"
@@ -52,6 +53,10 @@ class Simulation {
   std::uint64_t recorder_rows() const noexcept { return recorder_.written(); }
 
   const DataPath& data() const noexcept { return data_; }
+  // The instructor's station's way in (commands, the freeze clock) and out
+  // (what was applied): tasks/instructor.hpp.
+  InstructorLink& instructor() noexcept { return instructor_; }
+  const InstructorLink& instructor() const noexcept { return instructor_; }
   const rt::Latest<SimState>& state() const noexcept { return data_.state; }
   MissionStatus mission() const noexcept;
   // The visual task (read after the run); null when it is off.
@@ -60,6 +65,17 @@ class Simulation {
   const hal::InputAgeMeter* input_age() const noexcept { return dynamics_->input_age(); }
   double sim_time_of(std::int64_t monotonic_ns) const noexcept { return dynamics_->sim_time_of(monotonic_ns); }
   const heli::TrimResult& trim() const noexcept { return trim_; }
+  // A reset (`to_start`: the scenario's start point, height and speed
+  // relative to the ship where it is now) or a reposition (hovering over the
+  // point rel_x, rel_y from the landing spot, ship axes, the lowest wheel
+  // `height_m` over the deck, at the ship's speed and heading), trimmed in
+  // the wind flown now. Off the periodic path (the IOS's thread: it trims).
+  // Returns "" or why not (the trim did not converge).
+  struct RestartRequest {
+    bool to_start = false;
+    double rel_x_m = 0.0, rel_y_m = 0.0, height_m = 0.0;
+  };
+  std::string prepare_restart(const RestartRequest& rq, Restart& out) const;
   const SimSetup& setup() const noexcept { return setup_; }
   // Motion and loading channels; null when the task is not configured.
   const rt::Latest<MotionReport>* motion_report() const noexcept { return motion_ ? &data_.motion_report : nullptr; }
@@ -88,6 +104,7 @@ class Simulation {
   contact::ContactModel contact_;
   std::unique_ptr<ship::ShipModel> ship_;
   DataPath data_;
+  InstructorLink instructor_;
   HistoryRecorder recorder_;
   std::unique_ptr<DynamicsTask> dynamics_;
   std::unique_ptr<SasTask> sas_;
@@ -97,6 +114,9 @@ class Simulation {
   std::unique_ptr<LoadingTask> loading_;
   // A test build's overrun storms (tasks/test_faults.hpp), by task id.
   std::array<std::unique_ptr<StormTask>, kTaskCount> storms_{};
+  // The model tasks other than dynamics (which reads the clock itself), held
+  // while frozen: by task id.
+  std::array<std::unique_ptr<FrozenGate>, kTaskCount> gates_{};
 };
 
 }  // namespace hsim::tasks

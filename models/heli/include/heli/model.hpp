@@ -47,6 +47,11 @@ struct Inputs {
   Environment env;
   Vec3 external_force_body_N = Vec3::Zero();   // contact and other loads, applied at the CG
   Vec3 external_moment_body_Nm = Vec3::Zero(); // about the CG
+  // Failures (an instructor's): bit i = engine i+1 gives no torque (it runs
+  // down with its time constant, the others share the governor's demand up to
+  // their maximum); the tail-rotor drive: no tail-rotor thrust or torque.
+  std::uint32_t failed_engines = 0;
+  bool tail_rotor_drive_failed = false;
 };
 
 struct Outputs {
@@ -153,7 +158,7 @@ class Model {
   void inflow_rates(const Eval& ev, const RotorLoads& rl, Derivative& d, Outputs* out) const noexcept;
   TailRotorLoads tail_rotor(const State& x, const Inputs& in, const Eval& ev, Derivative& d) const noexcept;
   AirframeLoads airframe(const Eval& ev) const noexcept;
-  EngineTorques engines(const State& x, const Eval& ev, Derivative& d) const noexcept;
+  EngineTorques engines(const State& x, const Inputs& in, const Eval& ev, Derivative& d) const noexcept;
   Accelerations coupled_solve(const State& x, const Inputs& in, const Eval& ev, const RotorLoads& rl,
                               const TailRotorLoads& tr, const AirframeLoads& af, const EngineTorques& en,
                               Derivative& d) const noexcept;

@@ -65,6 +65,22 @@ class ControlSelector {
   // cockpit has published anything yet, its inputs (null: none).
   Selection step(double t_s, const Stick& autopilot_stick, const CockpitInput* cockpit) noexcept;
 
+  // An instructor's choice (the IOS), from time `t_s`. Drop (engaged
+  // false): the automatic pilot is taken over as by a human (axis -3), every
+  // axis holds where it was flown until a human inceptor drives it. Engage:
+  // the automatic pilot flies again; what the cockpit flew fades into its
+  // stick over `takeover_fade_s`, and a human can take over again.
+  void set_autopilot(bool engaged, double t_s, const Stick& autopilot_stick) noexcept;
+  static constexpr int kInstructorAxis = -3;
+  // The IOS's reset or reposition: what is flown starts from the new trim
+  // (who flies does not change).
+  void restart(const Stick& trim_stick) noexcept {
+    flown_ = trim_stick;
+    last_ = trim_stick;
+    takeover_offset_ = {};
+    rest_seen_ = {};
+    handing_back_ = false;
+  }
   const Takeover& takeover() const noexcept { return takeover_; }
   bool human_in_control() const noexcept { return takeover_.taken_over || !p_.autopilot; }
 
@@ -77,6 +93,10 @@ class ControlSelector {
   Stick rest_{};
   Stick takeover_offset_{};
   Takeover takeover_{};
+  Stick last_{};                  // the stick of the last step
+  bool handing_back_ = false;     // the instructor engaged the automatic pilot again: fading into it
+  double back_time_s_ = 0.0;
+  Stick back_offset_{};
 };
 
 }  // namespace hsim::mission

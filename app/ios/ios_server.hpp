@@ -1,0 +1,71 @@
+#pragma once
+// The instructor's station: a web page served by `hsim run --ios [ADDR:]PORT`
+// from its own threads (cpp-httplib's listener and workers, SCHED_OTHER),
+// never from a periodic task.
+//
+//   GET  /                the page (app/ios/page.html)
+//   GET  /api/scenario    what does not change: ship and deck geometry, the scenario
+//   GET  /api/status      a snapshot: aircraft, ship, deck, wind, mission, executive, inceptors
+//   GET  /api/stream      Server-Sent Events: `status` 5 times a second, `log` for each line
+//                         of events.jsonl (IOS commands included)
+//   POST /api/command     {"command": "freeze" | "run" | "wind" | "reset" | ..., ...}: validated, numbered,
+//                         queued to the dynamics task (tasks/instructor.hpp); 200 with its
+//                         number, 400 with the reason (nothing is queued), 503 if the queue is full
+//
+// Bound to 127.0.0.1 unless ADDR says otherwise; any other address needs a
+// token (`--ios-token` or the rig file's [ios] token), checked on every
+// request: `Authorization: Bearer TOKEN` or `?token=TOKEN` (the page passes
+// on its own URL's token; EventSource cannot set headers).
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "rt/executive.hpp"
+#include "tasks/simulation.hpp"
+
+namespace hsim::app {
+
+class RunEventLog;
+
+struct IosOptions {
+  std::string host = "127.0.0.1";
+  int port = 0;        // 0: any free port
+  std::string token;   // required unless host is a loopback address
+};
+
+// "[ADDR:]PORT" -> options (the token is set apart). Throws
+// std::runtime_error naming the option and what is wrong.
+IosOptions parse_ios_address(const std::string& spec);
+bool is_loopback(const std::string& host);
+
+// A command as the page sends it -> the queued form (and, for a reset or a
+// reposition, what to trim), or the reason it is refused ("" on success).
+// The commands, their fields and ranges: app/ios/README.md.
+struct IosRequest {
+  tasks::IosCommand command;
+  tasks::Simulation::RestartRequest restart;  // kRestart
+};
+std::string parse_ios_command(const nlohmann::json& body, int engine_count, IosRequest& out);
+
+class IosServer {
+ public:
+  // Binds and starts serving; throws std::runtime_error (address in use, a
+  // non-loopback address without a token). `events` may be null (no event
+  // feed on the page).
+  IosServer(const IosOptions& o, tasks::Simulation& sim, const rt::Executive& ex, const RunEventLog* events);
+  ~IosServer();
+  IosServer(const IosServer&) = delete;
+  IosServer& operator=(const IosServer&) = delete;
+
+  int port() const noexcept;
+  std::string url() const;
+  std::uint32_t commands_queued() const noexcept;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace hsim::app

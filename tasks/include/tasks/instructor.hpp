@@ -1,0 +1,200 @@
+#pragma once
+// What an instructor's station (app/ios) changes in a running simulation,
+// and how it reaches the tasks.
+//
+//   IOS thread --IosCommand--> commands ring --> dynamics task (start of its step)
+//                                                  | applies it, or plans a freeze/run in the SimClock
+//   app (events.jsonl, summary.json) <--applied ring--+
+//
+// Freeze: the model tasks (dynamics, sas, autopilot) hold while the rig and
+// output tasks run on (the visual system keeps the frozen picture, the motion
+// platform parks, the control loader centres). The executive keeps its
+// releases; a frozen model task's job does nothing, so frozen time is not a
+// miss. Simulated time is the executive's tick minus the frozen ticks: a
+// freeze and its resume take effect on ticks that are multiples of
+// SimClock::kPhase (the least common multiple of the model tasks' divisors),
+// so the simulated tick keeps each model task's phase, and at least
+// SimClock::kLead ticks after the dynamics task decided them, so a task that
+// runs behind the dynamics task sees the same plan for its own tick.
+#include <array>
+#include <cstdint>
+
+#include <type_traits>
+
+#include "heli/model.hpp"
+#include "pilot/pilot.hpp"
+#include "rt/executive.hpp"
+#include "rt/latest.hpp"
+#include "rt/ring.hpp"
+
+namespace hsim::tasks {
+
+enum class IosCommandKind : std::uint8_t {
+  kFreeze,
+  kRun,
+  kWind,        // a = direction the wind blows from, deg true; b = speed, kt
+  kRestart,     // reset or reposition: the aircraft at the start prepared in InstructorLink::restart (seq)
+  kShip,        // a = speed, kt; b = heading, deg true: the ship's autopilot steers to them
+  kAutopilot,   // a = 1: the automatic pilot flies; 0: it drops out (the cockpit's inceptors fly)
+  kAfcs,        // a = the AFCS modes (bits of AfcsBits): what the AFCS computer engages
+  kFailure,     // a = Failure, b = 1 to fail, 0 to clear; c = the engine (1..) or the axis (0..3)
+};
+const char* to_string(IosCommandKind k) noexcept;
+
+// The AFCS modes as bits (kAfcs); bit 7 says "the IOS sets the modes".
+enum AfcsBits : std::uint32_t {
+  kAfcsSas = 1U << 0,
+  kAfcsAttitude = 1U << 1,
+  kAfcsAltitude = 1U << 2,
+  kAfcsRadarAltitude = 1U << 3,
+  kAfcsHeading = 1U << 4,
+  kAfcsAirspeed = 1U << 5,
+  kAfcsSetByIos = 1U << 7,
+};
+
+enum class Failure : std::uint8_t {
+  kEngine,          // one engine (c = 1..count): no torque, it runs down
+  kAllEngines,      // every engine: the rotor speed decays unless the collective goes down (autorotation)
+  kSas,             // the AFCS computer fails: no SAS, no holds, whatever the modes say
+  kTailRotorDrive,  // the tail-rotor drive shaft: no tail-rotor thrust or torque
+  kInceptor,        // an inceptor axis (c = 0 cyclic fwd, 1 cyclic right, 2 collective, 3 pedals) holds where it was
+  kCount,
+};
+const char* to_string(Failure f) noexcept;
+
+// The failures in force (the dynamics task's; SimState and ControlsOut carry them).
+struct FailureState {
+  std::uint32_t engines = 0;   // bit i: engine i+1 failed
+  bool sas = false;
+  bool tail_rotor_drive = false;
+  std::uint8_t inceptor_axes = 0;  // bit a: axis a held
+  bool any() const noexcept { return engines != 0 || sas || tail_rotor_drive || inceptor_axes != 0; }
+};
+
+struct IosCommand {
+  std::uint32_t seq = 0;  // the IOS's number, from 1
+  IosCommandKind kind = IosCommandKind::kFreeze;
+  double a = 0.0;
+  double b = 0.0;
+  double c = 0.0;
+};
+
+// A command as the dynamics task applied it.
+struct IosApplied {
+  IosCommand command;
+  double t_s = 0.0;                 // simulated time when applied
+  std::uint64_t tick = 0;           // executive tick when applied
+  std::uint64_t effective_tick = 0; // executive tick from which it acts (a freeze's, a run's or a restart's boundary)
+  bool changed = true;              // false: nothing to do (a freeze while frozen)
+};
+
+// A reset or a reposition, prepared off the periodic path (the trim is
+// computed by the IOS's thread) and applied by every model task at the
+// restart's boundary (SimClock::plan_restart).
+struct Restart {
+  std::uint32_t seq = 0;            // the command that carries it
+  // The trimmed state (plain arrays: the channel copies bytes); its position
+  // is placed relative to the deck when applied.
+  std::array<double, 3> velocity_ned_mps{};
+  std::array<double, 4> q_world_body{1.0, 0.0, 0.0, 0.0};  // w, x, y, z
+  std::array<double, 3> omega_body_radps{};
+  heli::RotorState rotor;
+  pilot::Trim trim;                 // the automatic pilot's and the AFCS's new trim
+  double rel_x_m = 0.0, rel_y_m = 0.0;  // from the landing spot, ship axes (x forward, y starboard)
+  double height_m = 0.0;            // of the lowest wheel over the deck
+};
+static_assert(std::is_trivially_copyable_v<Restart>);
+
+// A model task that starts again from a Restart.
+class Restartable {
+ public:
+  virtual ~Restartable() = default;
+  virtual void restart(const Restart& r) noexcept = 0;
+};
+
+class SimClock {
+ public:
+  static constexpr std::uint64_t kPhase = 8;  // lcm of the divisors of dynamics (1), sas (2), autopilot (8)
+  static constexpr std::uint64_t kLead = 16;  // ticks between the decision and the boundary, at least
+
+  struct Phase {
+    bool frozen = false;
+    std::uint64_t sim_tick = 0;  // running: the tick to simulate; frozen: the next one to simulate
+    std::uint32_t restarts = 0;  // restarts in force from this tick (each model task restarts when it changes)
+  };
+
+  SimClock() noexcept;
+
+  // The dynamics task only, at executive tick k: freeze (or run) from the
+  // first boundary after k + kLead. Returns that boundary; no change (and the
+  // planned boundary) if the clock is already (or already planned to be) so.
+  std::uint64_t plan(bool freeze, std::uint64_t k, bool* changed) noexcept;
+  // The dynamics task only: a restart from the first boundary after
+  // k + kLead (frozen or running as before). Returns that boundary.
+  std::uint64_t plan_restart(std::uint64_t k) noexcept;
+  // Any thread: the clock at executive tick k (lock-free).
+  Phase at(std::uint64_t k) const noexcept;
+  // The state the plan ends in (what the last freeze or run asked for).
+  bool planned_frozen() const noexcept;
+  // Ticks frozen before executive tick k.
+  std::uint64_t frozen_ticks(std::uint64_t k) const noexcept;
+
+ private:
+  struct Boundary {
+    std::uint64_t tick = 0;     // executive tick from which
+    bool frozen = false;        // the clock is frozen (or runs)
+    std::uint64_t offset = 0;   // ticks frozen before `tick`
+    std::uint32_t restarts = 0; // restarts planned up to this boundary
+  };
+  std::uint64_t add(bool freeze, std::uint32_t restarts, std::uint64_t k) noexcept;
+  static constexpr std::size_t kKept = 16;  // the newest boundaries: a task lags fewer than 16 freezes
+  struct Plan {
+    std::array<Boundary, kKept> b{};
+    std::uint64_t count = 0;  // boundaries ever planned
+  };
+  static Phase phase_of(const Plan& p, std::uint64_t k) noexcept;
+  Plan plan_;                // the writer's copy
+  rt::Latest<Plan> latest_;  // what readers see
+};
+
+// The queue in, the record out. Single producer each way: the IOS pushes
+// from one thread at a time (it serialises its HTTP threads), the dynamics
+// task pushes what it applied.
+struct InstructorLink {
+  rt::Ring<IosCommand, 64> commands;
+  rt::Ring<IosApplied, 256> applied;
+  SimClock clock;
+  // Written by the IOS (one at a time) before it queues the kRestart command
+  // with the same seq; read by the model tasks at the restart's boundary.
+  rt::Latest<Restart> restart;
+};
+
+// A model task that holds while the clock is frozen, otherwise runs on the
+// simulated tick, and starts again from the IOS's Restart at a restart's
+// boundary (on its own thread, before its first step from there).
+class FrozenGate final : public rt::Task {
+ public:
+  FrozenGate(rt::Task& inner, Restartable* restartable, const InstructorLink& link) noexcept
+      : inner_(inner), restartable_(restartable), link_(link) {}
+  void step(const rt::TickContext& ctx) noexcept override {
+    const SimClock::Phase p = link_.clock.at(ctx.tick);
+    if (p.restarts != restarts_) {
+      restarts_ = p.restarts;
+      Restart r;
+      link_.restart.read(r);
+      if (restartable_ != nullptr) restartable_->restart(r);
+    }
+    if (p.frozen) return;
+    rt::TickContext c = ctx;
+    c.tick = p.sim_tick;
+    inner_.step(c);
+  }
+
+ private:
+  rt::Task& inner_;
+  Restartable* restartable_;
+  const InstructorLink& link_;
+  std::uint32_t restarts_ = 0;
+};
+
+}  // namespace hsim::tasks

@@ -1,0 +1,258 @@
+#!/usr/bin/env python3
+"""The instructor's station against a real `hsim run --realtime --ios` (app/ios), from a real HTTP
+client (Python's http.client):
+
+- the page and the scenario are served, the status reads and moves;
+- bad commands (not JSON, unknown, out of range, a missing key) are refused with a reason that
+  names the key, and nothing is applied;
+- a new wind is applied at once and flown into at 1 m/s per second;
+- a freeze holds the simulated time for 60 s of real time and a run resumes it: no data lost
+  (history.csv's rows continue without a gap), the frozen time is not counted as deadline misses,
+  and the report's simulated time leaves the frozen time out;
+- the Server-Sent Events stream gives the status several times a second and the event log
+  (the commands among it);
+- each command is in summary.json, events.jsonl and history.csv (ios_seq) with its simulated time;
+- a token, when set, is required on every request; an address beyond loopback without one is refused.
+
+Usage: check_ios.py HSIM [--freeze-s S]"""
+import argparse
+import http.client
+import json
+import math
+import os
+import re
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+ap = argparse.ArgumentParser()
+ap.add_argument("hsim")
+ap.add_argument("--freeze-s", type=float, default=60.0)
+args = ap.parse_args()
+TMP = tempfile.mkdtemp(prefix="hsim-ios-")
+failures = []
+
+
+def check(cond, what):
+    print(("ok    " if cond else "FAIL  ") + what, flush=True)
+    if not cond:
+        failures.append(what)
+
+
+def start(name, *extra):
+    report = os.path.join(TMP, name)
+    proc = subprocess.Popen([args.hsim, "run", "--realtime", "--rt", "try", "--no-visual", "--report", report, *extra],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    port = None
+    deadline = time.time() + 60
+    while time.time() < deadline:
+        line = proc.stdout.readline()
+        if not line:
+            break
+        m = re.search(r"instructor station: http://[^:/]+:(\d+)/", line)
+        if m:
+            port = int(m.group(1))
+            break
+    if port is None:
+        proc.kill()
+        raise SystemExit(f"{name}: hsim did not print the instructor station's address: {proc.stderr.read()}")
+    return proc, report, port
+
+
+def request(port, method, path, body=None, headers=None):
+    c = http.client.HTTPConnection("127.0.0.1", port, timeout=10)
+    h = dict(headers or {})
+    data = None
+    if body is not None:
+        data = body if isinstance(body, (bytes, str)) else json.dumps(body)
+        h["Content-Type"] = "application/json"
+    c.request(method, path, body=data, headers=h)
+    r = c.getresponse()
+    text = r.read().decode()
+    c.close()
+    try:
+        return r.status, json.loads(text)
+    except json.JSONDecodeError:
+        return r.status, text
+
+
+def status(port):
+    code, s = request(port, "GET", "/api/status")
+    assert code == 200, (code, s)
+    return s
+
+
+def wait_sim(port, t_s, limit_s=60):
+    deadline = time.time() + limit_s
+    while time.time() < deadline:
+        s = status(port)
+        if s["t_s"] >= t_s:
+            return s
+        time.sleep(0.05)
+    raise SystemExit(f"the simulation did not reach {t_s} s")
+
+
+def wind_vector(from_deg, speed_kt):
+    v = speed_kt * 1852.0 / 3600.0
+    a = math.radians(from_deg)
+    return (-v * math.cos(a), -v * math.sin(a))
+
+
+def stream(port, seconds):
+    """Reads /api/stream for `seconds`: (status events, log events)."""
+    c = http.client.HTTPConnection("127.0.0.1", port, timeout=10)
+    c.request("GET", "/api/stream")
+    r = c.getresponse()
+    statuses, logs, event = [], [], None
+    end = time.time() + seconds
+    while time.time() < end:
+        line = r.fp.readline().decode().rstrip("\n")
+        if line.startswith("event: "):
+            event = line[7:]
+        elif line.startswith("data: "):
+            (statuses if event == "status" else logs).append(json.loads(line[6:]))
+    c.close()
+    return statuses, logs
+
+
+proc, report, port = start("ios", "--ios", "127.0.0.1:0")
+try:
+    code, page = request(port, "GET", "/")
+    check(code == 200 and "<canvas id=\"plan\"" in page, "GET / serves the page with its plan view")
+    code, scen = request(port, "GET", "/api/scenario")
+    check(code == 200 and scen["ship"]["length_m"] > 100 and scen["ship"]["deck_aft_m"] < scen["ship"]["spot_x_m"]
+          < scen["ship"]["deck_fwd_m"], "GET /api/scenario: the ship and its deck, the spot on the deck")
+    s0 = wait_sim(port, 3.0)
+    time.sleep(0.5)
+    s1 = status(port)
+    check(s1["t_s"] > s0["t_s"] and not s1["frozen"], f"the status moves ({s0['t_s']:.2f} -> {s1['t_s']:.2f} s)")
+    check(s1["mission"]["phase"] != "" and "rel_m" in s1["aircraft"] and "cue" in s1["deck"],
+          "the status has the phase, the aircraft relative to the spot, the deck cue")
+
+    # Bad commands: refused with the reason, nothing applied.
+    bad = [(b"{not json", "not JSON"),
+           ({"command": "explode"}, "unknown command 'explode'"),
+           ({"command": "wind", "from_deg": 400, "speed_kt": 10}, "'from_deg' = 400"),
+           ({"command": "wind", "from_deg": 90, "speed_kt": -1}, "'speed_kt' = -1"),
+           ({"command": "wind", "from_deg": 90}, "'speed_kt' is missing"),
+           ({"command": "wind", "from_deg": "east", "speed_kt": 10}, "'from_deg' must be a number"),
+           ([1, 2], "must be a JSON object")]
+    for body, reason in bad:
+        code, r = request(port, "POST", "/api/command", body)
+        check(code == 400 and r["ok"] is False and reason in r["error"], f"refused (400, '{r.get('error') if isinstance(r, dict) else r}')")
+    time.sleep(0.2)
+    check(status(port)["ios_seq"] == 0, "no refused command reached the simulation")
+
+    # Wind: 20 kt from 300.
+    w0 = status(port)["wind"]
+    code, r = request(port, "POST", "/api/command", {"command": "wind", "from_deg": 300, "speed_kt": 20})
+    check(code == 200 and r["seq"] == 1, "wind 20 kt from 300: queued as command 1")
+    time.sleep(0.3)
+    sa = status(port)
+    check(sa["ios_seq"] == 1, "applied by the dynamics task within 0.3 s")
+    time.sleep(2.0)
+    sb = status(port)
+    va, vb = wind_vector(sa["wind"]["from_deg"], sa["wind"]["speed_kt"]), wind_vector(sb["wind"]["from_deg"], sb["wind"]["speed_kt"])
+    rate = math.hypot(vb[0] - va[0], vb[1] - va[1]) / max(1e-6, sb["t_s"] - sa["t_s"])
+    check(0.9 < rate <= 1.0 + 0.02, f"flown into at 1 m/s per second ({rate:.3f} m/s^2)")
+
+    # Freeze for --freeze-s, watched through the stream.
+    code, r = request(port, "POST", "/api/command", {"command": "freeze"})
+    check(code == 200 and r["seq"] == 2, "freeze: queued as command 2")
+    time.sleep(0.3)
+    f0 = status(port)
+    check(f0["frozen"] is True, f"frozen within 0.3 s (t {f0['t_s']:.3f} s)")
+    statuses, logs = stream(port, 2.0)
+    check(len(statuses) >= 8, f"the stream gives the status several times a second ({len(statuses)} in 2 s)")
+    check(all(x["frozen"] and x["t_s"] == f0["t_s"] for x in statuses), "every streamed status while frozen has the same time")
+    cmds = [l for l in logs if l["source"] == "ios" and l["event"] == "command"]
+    check([c["seq"] for c in cmds] == [1, 2], f"the stream's event log has the two commands ({[c['seq'] for c in cmds]})")
+    check(any(l["source"] == "ios" and l["event"] == "frozen" for l in logs), "and the freeze")
+    held = [f0["t_s"]]
+    end = time.time() + args.freeze_s - 2.6
+    while time.time() < end:
+        time.sleep(min(5.0, max(0.0, end - time.time())))
+        held.append(status(port)["t_s"])
+    f1 = status(port)
+    check(all(t == f0["t_s"] for t in held), f"the simulated time stood at {f0['t_s']:.3f} s for {f1['frozen_s']:.1f} s")
+    code, r = request(port, "POST", "/api/command", {"command": "run"})
+    check(code == 200 and r["seq"] == 3, "run: queued as command 3")
+    time.sleep(0.3)
+    g0 = status(port)
+    check(not g0["frozen"] and g0["t_s"] > f0["t_s"], f"running again ({g0['t_s']:.3f} s)")
+    time.sleep(3.0)
+    g1 = status(port)
+    check(abs((g1["t_s"] - g0["t_s"]) - 3.0) < 0.5, f"in real time ({g1['t_s'] - g0['t_s']:.2f} s in 3 s)")
+    # The wind reached: the change needs |dv| / (1 m/s^2) of simulated time.
+    need = math.hypot(*(a - b for a, b in zip(wind_vector(300, 20), wind_vector(w0["from_deg"], w0["speed_kt"]))))
+    wait_sim(port, sa["t_s"] + need + 1.0, limit_s=need + 30)
+    w = status(port)["wind"]
+    check(abs(w["speed_kt"] - 20) < 0.05 and abs(w["from_deg"] - 300) < 0.2,
+          f"the wind reached 20 kt from 300 ({w['speed_kt']:.2f} kt from {w['from_deg']:.1f})")
+finally:
+    proc.send_signal(signal.SIGTERM)
+    proc.wait(timeout=60)
+check(proc.returncode == 0, f"hsim ended cleanly on SIGTERM (exit {proc.returncode})")
+
+with open(os.path.join(report, "summary.json")) as f:
+    summary = json.load(f)
+ios = summary.get("ios", {})
+cmds = ios.get("commands", [])
+check([c["seq"] for c in cmds] == [1, 2, 3] and [c["command"] for c in cmds] == ["wind", "freeze", "run"],
+      "summary.json: the three commands, in order")
+check(abs(ios.get("frozen_s", 0) - args.freeze_s) < 2.0, f"summary.json: frozen {ios.get('frozen_s', 0):.1f} s")
+misses = {t["name"]: t["deadline_misses"] for t in summary["executive"]["tasks"]}
+ticks_frozen = args.freeze_s / summary["executive"]["tick_us"] * 1e6
+check(misses["dynamics"] < 0.01 * ticks_frozen, f"the frozen time is not counted as misses (dynamics: {misses['dynamics']})")
+sim_s = summary["cpu"]["sim_s"]
+wall_s = summary["cpu"]["wall_s"]
+check(abs(sim_s + ios["frozen_s"] - wall_s) < 2.0,
+      f"simulated time {sim_s:.1f} s + frozen {ios['frozen_s']:.1f} s = the run's wall time {wall_s:.1f} s")
+
+with open(os.path.join(report, "history.csv")) as f:
+    header = f.readline().strip().split(",")
+    rows = [line.strip().split(",") for line in f if line.strip()]
+ti, si = header.index("t_s"), header.index("ios_seq")
+t = [float(r[ti]) for r in rows]
+steps = [b - a for a, b in zip(t, t[1:])]
+row_s = 6 * summary["executive"]["tick_us"] * 1e-6  # a row every 6 ticks, t_s printed to 0.1 ms
+check(rows and all(abs(d - row_s) < 1.5e-4 for d in steps),
+      f"history.csv: {len(rows)} rows, one every {row_s * 1e3:.2f} ms of simulated time, no gap at the freeze "
+      f"({min(steps) * 1e3:.2f} to {max(steps) * 1e3:.2f} ms)")
+for c in cmds:
+    first = next((float(r[ti]) for r in rows if int(r[si]) >= c["seq"]), None)
+    check(first is not None and abs(first - c["t_s"]) < 0.03,
+          f"history.csv: ios_seq {c['seq']} from t {first} s (applied at {c['t_s']:.3f} s)")
+with open(os.path.join(report, "events.jsonl")) as f:
+    events = [json.loads(line) for line in f]
+ios_events = [(e["event"], e.get("seq")) for e in events if e["source"] == "ios"]
+check(ios_events == [("command", 1), ("command", 2), ("frozen", None), ("command", 3), ("running", None)],
+      f"events.jsonl: {ios_events}")
+
+# The token.
+proc, report, port = start("token", "--ios", "127.0.0.1:0", "--ios-token", "s3cret-token", "--duration-s", "30")
+try:
+    code, _ = request(port, "GET", "/api/status")
+    check(code == 401, f"with a token set, a request without it is refused ({code})")
+    code, _ = request(port, "POST", "/api/command", {"command": "freeze"})
+    check(code == 401, f"and so is a command ({code})")
+    code, _ = request(port, "GET", "/api/status?token=wrong")
+    check(code == 401, f"and a wrong token ({code})")
+    code, _ = request(port, "GET", "/api/status?token=s3cret-token")
+    check(code == 200, "?token= opens it")
+    code, _ = request(port, "GET", "/api/status", headers={"Authorization": "Bearer s3cret-token"})
+    check(code == 200, "Authorization: Bearer opens it")
+finally:
+    proc.send_signal(signal.SIGTERM)
+    proc.wait(timeout=60)
+r = subprocess.run([args.hsim, "run", "--realtime", "--rt", "try", "--no-visual", "--ios", "0.0.0.0:0",
+                    "--report", os.path.join(TMP, "open")], capture_output=True, text=True, timeout=120)
+check(r.returncode != 0 and "needs a token" in r.stderr, f"0.0.0.0 without a token is refused: {r.stderr.strip()}")
+r = subprocess.run([args.hsim, "run", "--fast", "--ios", "0", "--report", os.path.join(TMP, "fast")],
+                   capture_output=True, text=True, timeout=120)
+check(r.returncode != 0 and "real clock" in r.stderr, f"--fast with --ios is refused: {r.stderr.strip()}")
+
+print(f"{len(failures)} failure(s)" if failures else "all checks passed")
+sys.exit(1 if failures else 0)

@@ -1,0 +1,203 @@
+#!/usr/bin/env python3
+"""The instructor's page in a real browser (Debian's chromium, headless, driven through
+chromium-driver and python3-selenium) against a real `hsim run --realtime --ios`:
+
+- the plan view draws the helicopter (magenta) where the state says, relative to the landing spot
+  (yellow circle), to within 3 px, read from the screenshot's pixels;
+- pressing Freeze freezes the simulated time the page shows, and the simulation's;
+- a click on the plan view and Reposition move the helicopter there (the state and the pixels);
+- pressing Run runs it again; pressing "Engine 1 out" fails the engine;
+- the event log on the page lists the commands.
+
+Screenshots go to OUT (default: a folder beside this test's build, printed at the end).
+
+Usage: check_ios_browser.py HSIM [--out DIR]"""
+import argparse
+import json
+import math
+import os
+import re
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+import urllib.request
+
+from PIL import Image
+from selenium import webdriver
+from selenium.webdriver.chrome.options import Options
+from selenium.webdriver.chrome.service import Service
+from selenium.webdriver.common.action_chains import ActionChains
+from selenium.webdriver.common.by import By
+
+ap = argparse.ArgumentParser()
+ap.add_argument("hsim")
+ap.add_argument("--out", default=os.path.join(tempfile.gettempdir(), "hsim-ios-browser"))
+args = ap.parse_args()
+os.makedirs(args.out, exist_ok=True)
+failures = []
+
+
+def check(cond, what):
+    print(("ok    " if cond else "FAIL  ") + what, flush=True)
+    if not cond:
+        failures.append(what)
+
+
+report = os.path.join(args.out, "run")
+proc = subprocess.Popen([args.hsim, "run", "--realtime", "--rt", "try", "--no-visual", "--ios", "127.0.0.1:0",
+                         "--report", report], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+port = None
+deadline = time.time() + 60
+while time.time() < deadline and port is None:
+    line = proc.stdout.readline()
+    if not line:
+        break
+    m = re.search(r"instructor station: http://127\.0\.0\.1:(\d+)/", line)
+    if m:
+        port = int(m.group(1))
+if port is None:
+    proc.kill()
+    raise SystemExit("hsim did not print the instructor station's address: " + proc.stderr.read())
+base = f"http://127.0.0.1:{port}"
+
+
+def status():
+    with urllib.request.urlopen(base + "/api/status", timeout=10) as r:
+        return json.loads(r.read())
+
+
+def blob(img, box, colour, tol=40):
+    """Centroid (x, y) and count of the pixels near `colour` inside box (x0, y0, x1, y1)."""
+    x0, y0, x1, y1 = box
+    px = img.load()
+    sx = sy = n = 0
+    for y in range(y0, y1):
+        for x in range(x0, x1):
+            r, g, b = px[x, y][:3]
+            if abs(r - colour[0]) <= tol and abs(g - colour[1]) <= tol and abs(b - colour[2]) <= tol:
+                sx += x
+                sy += y
+                n += 1
+    return (sx / n, sy / n, n) if n else (None, None, 0)
+
+
+def shot(driver, name):
+    path = os.path.join(args.out, name + ".png")
+    driver.save_screenshot(path)
+    return path, Image.open(path).convert("RGB")
+
+
+def plan_geometry(driver):
+    """The plan canvas's place on the screenshot and what the page drew last."""
+    canvas = driver.find_element(By.ID, "plan")
+    r = driver.execute_script("const b = arguments[0].getBoundingClientRect(); return [b.left, b.top, b.width, b.height];", canvas)
+    plan = driver.execute_script("return window.hsimPlan;")
+    return canvas, r, plan
+
+
+def expected_heli_px(plan, s):
+    """Where the helicopter should be, from the state alone: the spot's pixel plus the relative position
+    (ship axes: x forward = up on the screen, y starboard = right)."""
+    k = plan["scale_px_per_m"]
+    return plan["spot_px"][0] + s["aircraft"]["rel_m"][1] * k, plan["spot_px"][1] - s["aircraft"]["rel_m"][0] * k
+
+
+opts = Options()
+opts.binary_location = "/usr/bin/chromium"
+for a in ("--headless=new", "--no-sandbox", "--disable-gpu", "--window-size=1400,1000", "--hide-scrollbars",
+          "--force-device-scale-factor=1"):
+    opts.add_argument(a)
+driver = webdriver.Chrome(service=Service("/usr/bin/chromedriver"), options=opts)
+try:
+    driver.get(base + "/")
+    deadline = time.time() + 30
+    while time.time() < deadline:
+        t = driver.execute_script("return Number(document.getElementById('clock').dataset.t || -1);")
+        if t > 3.0:
+            break
+        time.sleep(0.2)
+    check(t > 3.0, f"the page shows the simulation running (t {t:.1f} s)")
+    shot(driver, "1-running")
+
+    # Freeze from the page.
+    driver.find_element(By.ID, "freeze").click()
+    time.sleep(1.0)
+    s = status()
+    check(s["frozen"], "pressing Freeze froze the simulation")
+    t0 = driver.execute_script("return Number(document.getElementById('clock').dataset.t);")
+    time.sleep(2.0)
+    t1 = driver.execute_script("return Number(document.getElementById('clock').dataset.t);")
+    check(t0 == t1 == status()["t_s"], f"the page's simulated time stands still ({t0:.3f} s, then {t1:.3f} s)")
+    check("FROZEN" in driver.find_element(By.ID, "frozen").text, "and says FROZEN")
+
+    # The helicopter where the state says (frozen: the state does not move under the screenshot).
+    canvas, (cx, cy, cw, ch), plan = plan_geometry(driver)
+    path, img = shot(driver, "2-frozen")
+    box = (int(cx), int(cy), int(cx + cw), int(cy + ch))
+    hx, hy, n = blob(img, box, (255, 0, 255))
+    ex, ey = expected_heli_px(plan, s)
+    check(n > 30 and math.hypot(hx - (cx + ex), hy - (cy + ey)) < 3.0,
+          f"the helicopter is drawn where the state puts it: pixels at ({hx}, {hy}), state at ({cx + ex:.1f}, {cy + ey:.1f}), {n} px")
+    sx, sy, ns = blob(img, box, (255, 221, 0), tol=30)
+    check(ns > 10 and math.hypot(sx - (cx + plan["spot_px"][0]), sy - (cy + plan["spot_px"][1])) < 3.0,
+          f"the landing spot's circle is drawn on the ship ({ns} px around ({sx}, {sy}))")
+    grey, _, ng = blob(img, box, (0x8a, 0x90, 0x99), tol=6)
+    check(ng > 500, f"the hull is drawn ({ng} px)")
+
+    # Reposition: click 70 m aft and 30 m to starboard of the spot, 15 m over the deck.
+    k = plan["scale_px_per_m"]
+    target = (-70.0, 30.0)
+    px_x = plan["spot_px"][0] + target[1] * k
+    px_y = plan["spot_px"][1] - target[0] * k
+    ActionChains(driver).move_to_element_with_offset(canvas, px_x - cw / 2, px_y - ch / 2).click().perform()
+    x_field = float(driver.find_element(By.ID, "pos_x").get_attribute("value"))
+    y_field = float(driver.find_element(By.ID, "pos_y").get_attribute("value"))
+    check(abs(x_field - target[0]) <= 2 and abs(y_field - target[1]) <= 2,
+          f"a click on the plan view picks the point ({x_field:.0f}, {y_field:.0f} m)")
+    h = driver.find_element(By.ID, "pos_h")
+    h.clear()
+    h.send_keys("15")
+    driver.find_element(By.ID, "reposition").click()
+    deadline = time.time() + 15
+    while time.time() < deadline:
+        s = status()
+        if math.hypot(s["aircraft"]["rel_m"][0] - x_field, s["aircraft"]["rel_m"][1] - y_field) < 1.0:
+            break
+        time.sleep(0.2)
+    check(math.hypot(s["aircraft"]["rel_m"][0] - x_field, s["aircraft"]["rel_m"][1] - y_field) < 1.0
+          and abs(s["aircraft"]["height_over_deck_m"] - 15) < 1.5 and s["frozen"],
+          f"Reposition moved the aircraft there while frozen ({s['aircraft']['rel_m'][0]:.1f}, "
+          f"{s['aircraft']['rel_m'][1]:.1f} m, {s['aircraft']['height_over_deck_m']:.1f} m over the deck)")
+    time.sleep(1.0)
+    canvas, (cx, cy, cw, ch), plan = plan_geometry(driver)
+    path, img = shot(driver, "3-repositioned")
+    hx, hy, n = blob(img, (int(cx), int(cy), int(cx + cw), int(cy + ch)), (255, 0, 255))
+    ex, ey = expected_heli_px(plan, status())
+    check(n > 30 and math.hypot(hx - (cx + ex), hy - (cy + ey)) < 3.0,
+          f"and the page draws it there ({hx}, {hy} against {cx + ex:.1f}, {cy + ey:.1f})")
+
+    # Run, then an engine failure from the page.
+    driver.find_element(By.ID, "run").click()
+    time.sleep(1.5)
+    a, b = status()["t_s"], None
+    time.sleep(1.0)
+    b = status()["t_s"]
+    check(b > a, f"pressing Run runs it again ({a:.2f} -> {b:.2f} s)")
+    driver.find_element(By.ID, "f_engine1").click()
+    time.sleep(1.0)
+    check(status()["failures"]["engines"] == [1], "pressing 'Engine 1 out' failed engine 1")
+    time.sleep(0.5)
+    log = driver.find_element(By.ID, "log").text
+    for c in ("freeze", "restart", "run", "failure"):
+        check(f'"command":"{c}"' in log, f"the page's event log lists the {c} command")
+    shot(driver, "4-engine-out")
+finally:
+    driver.quit()
+    proc.send_signal(signal.SIGTERM)
+    proc.wait(timeout=60)
+
+print(f"screenshots in {args.out}")
+print(f"{len(failures)} failure(s)" if failures else "all checks passed")
+sys.exit(1 if failures else 0)
