@@ -242,6 +242,7 @@ void run(const Options& o) {
     // hears nothing more parks by itself after its heartbeat timeout.
     if (setup.sim.motion) sim.park_motion(setup.sim.motion->params.safety.park_time_s + 2.0);
   }
+  const int ios_port = ios ? ios->port() : 0;
   ios.reset();
   if (events) events->stop();
   // Simulated time: the executive's ticks less those frozen by the IOS.
@@ -262,7 +263,7 @@ void run(const Options& o) {
   if (inceptors) extra["inceptors"] = inceptors->report(sim);
   if (events) extra["events"] = {{"file", "events.jsonl"}, {"lines", events->lines()}};
   if (ios_options) {
-    extra["ios"] = {{"address", fmt::format("{}:{}", ios_options->host, ios_options->port)},
+    extra["ios"] = {{"address", fmt::format("{}:{}", ios_options->host, ios_port)},
                     {"frozen_s", static_cast<double>(frozen_ticks) * setup.sim.dt_s},
                     {"commands", events ? events->ios_commands() : nlohmann::json::array()}};
   }

@@ -63,8 +63,9 @@ void write_debrief_page(const std::string& dir, const nlohmann::json& s) {
   h += "<h1>hsim run: " + esc(scenario) + "</h1>\n";
   if (s.contains("mission")) {
     const auto& m = s["mission"];
-    h += fmt::format("<p><b>{}</b> ({}) at t = {:.1f} s</p>\n", esc(text(m.value("result", nlohmann::json("?")))),
-                     esc(text(m.value("reason", nlohmann::json("")))), m.value("time_s", 0.0));
+    const std::string reason = text(m.value("reason", nlohmann::json("")));
+    h += fmt::format("<p><b>{}</b>{} at t = {:.1f} s</p>\n", esc(text(m.value("result", nlohmann::json("?")))),
+                     reason.empty() ? "" : " (" + esc(reason) + ")", m.value("time_s", 0.0));
     if (m.contains("touchdown")) {
       h += "<table>\n" + row({"touchdown", "value"}, "th");
       for (const auto& [k, v] : m["touchdown"].items()) h += row({k, text(v)});
