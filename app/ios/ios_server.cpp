@@ -236,6 +236,7 @@ struct IosServer::Impl {
                       {"deck_aft_m", deck.spot_ship_m.x() + deck.x_aft_m},
                       {"deck_fwd_m", deck.spot_ship_m.x() + deck.x_fwd_m},
                       {"deck_half_width_m", deck.half_width_m}}},
+            {"start", {{"x_m", s.scenario.start_x_m}, {"y_m", s.scenario.start_y_m}, {"height_m", s.scenario.start_height_m}}},
             {"dt_s", s.dt_s},
             {"token_required", !opt.token.empty()}};
   }
@@ -355,7 +356,12 @@ struct IosServer::Impl {
     }
     const std::lock_guard<std::mutex> lock(push_mutex);
     tasks::IosCommand& c = rq.command;
-    c.seq = next_seq;
+    const auto full = [&res] {
+      res.status = 503;
+      res.set_content(nlohmann::json{{"ok", false}, {"error", "the command queue is full; try again"}}.dump(),
+                      "application/json");
+    };
+    nlohmann::json reply = {{"ok", true}};
     if (c.kind == tasks::IosCommandKind::kRestart) {
       // Trimmed here, off the periodic path; the tasks read it at the restart's boundary.
       tasks::Restart r;
@@ -364,15 +370,23 @@ struct IosServer::Impl {
         res.set_content(nlohmann::json{{"ok", false}, {"error", err}}.dump(), "application/json");
         return;
       }
+      // A jump of the aircraft is never flown into: the simulation freezes
+      // first (the motion platform parks), and the instructor runs it again.
+      if (!sim.instructor().clock.planned_frozen()) {
+        tasks::IosCommand f;
+        f.kind = tasks::IosCommandKind::kFreeze;
+        f.seq = next_seq;
+        if (!sim.instructor().commands.push(f)) return full();
+        reply["froze"] = f.seq;
+        ++next_seq;
+        queued.fetch_add(1, std::memory_order_relaxed);
+      }
+      c.seq = next_seq;
       r.seq = c.seq;
       sim.instructor().restart.publish(r);
     }
-    if (!sim.instructor().commands.push(c)) {
-      res.status = 503;
-      res.set_content(nlohmann::json{{"ok", false}, {"error", "the command queue is full; try again"}}.dump(),
-                      "application/json");
-      return;
-    }
+    c.seq = next_seq;
+    if (!sim.instructor().commands.push(c)) return full();
     ++next_seq;
     queued.fetch_add(1, std::memory_order_relaxed);
     if (c.kind == tasks::IosCommandKind::kRestart) {
@@ -386,8 +400,9 @@ struct IosServer::Impl {
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
       }
     }
-    res.set_content(nlohmann::json{{"ok", true}, {"seq", c.seq}, {"command", tasks::to_string(c.kind)}}.dump(),
-                    "application/json");
+    reply["seq"] = c.seq;
+    reply["command"] = tasks::to_string(c.kind);
+    res.set_content(reply.dump(), "application/json");
   }
 
   void routes() {

@@ -11,7 +11,10 @@ client (Python's http.client):
   and the report's simulated time leaves the frozen time out;
 - the Server-Sent Events stream gives the status several times a second and the event log
   (the commands among it);
-- each command is in summary.json, events.jsonl and history.csv (ios_seq) with its simulated time;
+- ship, automatic pilot, AFCS, failure and reset commands, each seen in the status (a reset
+  freezes first and puts the aircraft back at the start);
+- each command is in summary.json, events.jsonl and history.csv (ios_seq) with its simulated time
+  and the tick it acts from;
 - a token, when set, is required on every request; an address beyond loopback without one is refused.
 
 Usage: check_ios.py HSIM [--freeze-s S]"""
@@ -191,6 +194,49 @@ try:
     w = status(port)["wind"]
     check(abs(w["speed_kt"] - 20) < 0.05 and abs(w["from_deg"] - 300) < 0.2,
           f"the wind reached 20 kt from 300 ({w['speed_kt']:.2f} kt from {w['from_deg']:.1f})")
+
+    # The other commands, each through HTTP, each seen in the status.
+    def command(body, seq):
+        code, r = request(port, "POST", "/api/command", body)
+        check(code == 200 and r["seq"] == seq, f"{body} queued as command {seq} ({code}, {r})")
+        time.sleep(0.3)
+        return r
+
+    sh0 = status(port)["ship"]
+    command({"command": "ship", "speed_kt": 18, "heading_deg": 30}, 4)
+    command({"command": "autopilot", "engaged": False}, 5)
+    s5 = status(port)
+    check(not s5["autopilot_engaged"] and s5["aircraft"]["human_in_control"], "the automatic pilot dropped out")
+    command({"command": "autopilot", "engaged": True}, 6)
+    check(status(port)["autopilot_engaged"], "and flies again")
+    command({"command": "afcs", "sas": True, "attitude": True}, 7)
+    a = status(port)["afcs"]
+    check(a["set_by_ios"] and a["sas"] and a["attitude"] and not a["altitude"], f"the AFCS modes from the IOS ({a})")
+    command({"command": "failure", "failure": "engine", "engine": 2}, 8)
+    check(status(port)["failures"]["engines"] == [2], "engine 2 failed")
+    command({"command": "failure", "failure": "engine", "engine": 2, "active": False}, 9)
+    check(status(port)["failures"]["engines"] == [], "and cleared")
+    command({"command": "failure", "failure": "inceptor", "axis": "collective"}, 10)
+    check(status(port)["failures"]["inceptor_axes"] == ["collective"], "the collective frozen")
+    command({"command": "failure", "failure": "inceptor", "axis": "collective", "active": False}, 11)
+    code, r = request(port, "POST", "/api/command", {"command": "failure", "failure": "engine", "engine": 4})
+    check(code == 400 and "'engine' = 4 is outside [1, 3]" in r["error"], f"an engine the aircraft has not: {r['error']}")
+    time.sleep(8.0)
+    r = command({"command": "reset"}, 13)
+    check(r.get("froze") == 12, "a reset freezes first (command 12)")
+    s13 = status(port)
+    st = scen["start"]
+    check(s13["frozen"] and math.hypot(s13["aircraft"]["rel_m"][0] - st["x_m"], s13["aircraft"]["rel_m"][1] - st["y_m"]) < 3.0
+          and abs(s13["aircraft"]["height_over_deck_m"] - st["height_m"]) < 3.0,
+          f"and puts the aircraft back at the start, frozen ({s13['aircraft']['rel_m'][0]:.1f}, "
+          f"{s13['aircraft']['rel_m'][1]:.1f} m, {s13['aircraft']['height_over_deck_m']:.1f} m over the deck)")
+    command({"command": "run"}, 14)
+    check(not status(port)["frozen"], "running again after the reset")
+    time.sleep(5.0)
+    sh1 = status(port)["ship"]  # about 16 s of simulated time after the ship's command
+    check(sh1["speed_kt"] > sh0["speed_kt"] + 0.5 and 1.5 < sh1["heading_deg"] < 30.5,
+          f"the ship accelerates and turns towards 18 kt, 030 ({sh0['speed_kt']:.1f} -> {sh1['speed_kt']:.1f} kt, "
+          f"heading {sh1['heading_deg']:.1f} deg)")
 finally:
     proc.send_signal(signal.SIGTERM)
     proc.wait(timeout=60)
@@ -200,9 +246,16 @@ with open(os.path.join(report, "summary.json")) as f:
     summary = json.load(f)
 ios = summary.get("ios", {})
 cmds = ios.get("commands", [])
-check([c["seq"] for c in cmds] == [1, 2, 3] and [c["command"] for c in cmds] == ["wind", "freeze", "run"],
-      "summary.json: the three commands, in order")
-check(abs(ios.get("frozen_s", 0) - args.freeze_s) < 2.0, f"summary.json: frozen {ios.get('frozen_s', 0):.1f} s")
+names = ["wind", "freeze", "run", "ship", "autopilot", "autopilot", "afcs", "failure", "failure", "failure", "failure",
+         "freeze", "restart", "run"]
+check([c["seq"] for c in cmds] == list(range(1, 15)) and [c["command"] for c in cmds] == names,
+      f"summary.json: the 14 commands, in order ({[c['command'] for c in cmds]})")
+planned = [c for c in cmds if c["command"] in ("freeze", "run", "restart")]
+check(all(c["effective_tick"] % 8 == 0 and c["effective_tick"] >= c["tick"] + 16 for c in planned),
+      "each freeze, run and restart acts from a tick that is a multiple of 8, at least 16 ticks after it was applied")
+check(all(c["effective_tick"] == c["tick"] for c in cmds if c not in planned), "the others act at the tick they were applied")
+check(abs(ios.get("frozen_s", 0) - args.freeze_s - 0.6) < 2.0,
+      f"summary.json: frozen {ios.get('frozen_s', 0):.1f} s (the freeze, and the reset's)")
 misses = {t["name"]: t["deadline_misses"] for t in summary["executive"]["tasks"]}
 ticks_frozen = args.freeze_s / summary["executive"]["tick_us"] * 1e6
 check(misses["dynamics"] < 0.01 * ticks_frozen, f"the frozen time is not counted as misses (dynamics: {misses['dynamics']})")
@@ -228,8 +281,11 @@ for c in cmds:
 with open(os.path.join(report, "events.jsonl")) as f:
     events = [json.loads(line) for line in f]
 ios_events = [(e["event"], e.get("seq")) for e in events if e["source"] == "ios"]
-check(ios_events == [("command", 1), ("command", 2), ("frozen", None), ("command", 3), ("running", None)],
-      f"events.jsonl: {ios_events}")
+check(ios_events[:5] == [("command", 1), ("command", 2), ("frozen", None), ("command", 3), ("running", None)],
+      f"events.jsonl: {ios_events[:5]}")
+check([s for e, s in ios_events if e == "command"] == list(range(1, 15)) and
+      sum(1 for e, _ in ios_events if e == "frozen") == 2 and sum(1 for e, _ in ios_events if e == "running") == 2,
+      "events.jsonl: every command, two freezes and two runs")
 
 # The token.
 proc, report, port = start("token", "--ios", "127.0.0.1:0", "--ios-token", "s3cret-token", "--duration-s", "30")

@@ -137,22 +137,41 @@ TEST(AfcsOnHelicopter, HoldsKeepAltitudeAndHeadingAt80kt) {
 namespace {
 // Forwards to the dynamics task and opens/closes the allocation window
 // inside it. Inside the window it also gives the IOS's commands as an
-// instructor would (freeze at 2000, run at 3000, a new wind at 4000).
+// instructor would: freeze at 2000, run at 3000, a new wind at 4000, the ship
+// at 4500, the automatic pilot dropped at 5000 and engaged at 5500, AFCS
+// modes at 6000, engine 1 failed at 6500 and cleared at 7000, the SAS failed
+// at 7500 and cleared at 8000 (each numbered tick / 500 - 2).
 class Arming final : public rt::Task {
  public:
   Arming(rt::Task* inner, tasks::InstructorLink& ios) : inner_(inner), ios_(ios) {}
   void step(const rt::TickContext& ctx) noexcept override {
     if (ctx.tick == 100) rt::alloc_counter::arm();
-    tasks::IosCommand c;
-    c.seq = static_cast<std::uint32_t>(ctx.tick / 1000);
-    if (ctx.tick == 2000) c.kind = tasks::IosCommandKind::kFreeze;
-    if (ctx.tick == 3000) c.kind = tasks::IosCommandKind::kRun;
-    if (ctx.tick == 4000) {
-      c.kind = tasks::IosCommandKind::kWind;
-      c.a = 270.0;
-      c.b = 25.0;
+    using K = tasks::IosCommandKind;
+    const auto give = [&](K kind, double a = 0.0, double b = 0.0, double c = 0.0) {
+      tasks::IosCommand cmd;
+      cmd.seq = static_cast<std::uint32_t>(ctx.tick / 500 - 2);
+      cmd.kind = kind;
+      cmd.a = a;
+      cmd.b = b;
+      cmd.c = c;
+      ios_.commands.push(cmd);
+    };
+    const auto engine = static_cast<double>(tasks::Failure::kEngine);
+    const auto sas = static_cast<double>(tasks::Failure::kSas);
+    switch (ctx.tick) {
+      case 2000: give(K::kFreeze); break;
+      case 3000: give(K::kRun); break;
+      case 4000: give(K::kWind, 270.0, 25.0); break;
+      case 4500: give(K::kShip, 14.0, 10.0); break;
+      case 5000: give(K::kAutopilot, 0.0); break;
+      case 5500: give(K::kAutopilot, 1.0); break;
+      case 6000: give(K::kAfcs, tasks::kAfcsSas | tasks::kAfcsAttitude); break;
+      case 6500: give(K::kFailure, engine, 1.0, 1.0); break;
+      case 7000: give(K::kFailure, engine, 0.0, 1.0); break;
+      case 7500: give(K::kFailure, sas, 1.0); break;
+      case 8000: give(K::kFailure, sas, 0.0); break;
+      default: break;
     }
-    if (ctx.tick == 2000 || ctx.tick == 3000 || ctx.tick == 4000) ios_.commands.push(c);
     inner_->step(ctx);
     if (ctx.tick == 10'100) rt::alloc_counter::disarm();
   }
@@ -178,11 +197,12 @@ std::uint64_t allocations_over_10000_ticks(tasks::Simulation& sim, std::size_t& 
   rt::alloc_counter::reset();
   table_size = test::run_schedule(sim, 10'200, &arming);
   rt::alloc_counter::disarm();
-  // The commands were applied: frozen from 2016 to 3016, the wind's number last.
+  // The commands were applied: frozen from 2016 to 3016, the SAS's repair last.
   EXPECT_EQ(sim.instructor().clock.frozen_ticks(10'200), 1000u);
   tasks::SimState s;
   sim.state().read(s);
-  EXPECT_EQ(s.ios_seq, 4u);
+  EXPECT_EQ(s.ios_seq, 14u);
+  EXPECT_FALSE(s.failures.any());
   return rt::alloc_counter::allocations();
 }
 }  // namespace
