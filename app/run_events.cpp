@@ -167,10 +167,7 @@ void RunEventLog::poll_instructor(std::int64_t now) {
       case tasks::IosCommandKind::kAfcs: {
         const auto bits = static_cast<std::uint32_t>(c.a);
         nlohmann::json modes = nlohmann::json::array();
-        const std::pair<std::uint32_t, const char*> names[] = {
-            {tasks::kAfcsSas, "sas"},         {tasks::kAfcsAttitude, "attitude"}, {tasks::kAfcsAltitude, "altitude"},
-            {tasks::kAfcsRadarAltitude, "radar_altitude"}, {tasks::kAfcsHeading, "heading"}, {tasks::kAfcsAirspeed, "airspeed"}};
-        for (const auto& [bit, name] : names) {
+        for (const auto& [bit, name] : tasks::kAfcsModeNames) {
           if ((bits & bit) != 0) modes.push_back(name);
         }
         f["modes"] = modes;

@@ -23,17 +23,6 @@
 namespace hsim::app {
 namespace {
 
-const char* channel_name(hal::ChannelState s) {
-  switch (s) {
-    case hal::ChannelState::kNoSource: return "none";
-    case hal::ChannelState::kWaiting: return "waiting";
-    case hal::ChannelState::kValid: return "valid";
-    case hal::ChannelState::kStale: return "stale";
-    case hal::ChannelState::kFailed: return "failed";
-  }
-  return "?";
-}
-
 const char* cue_name(ship::LandingCue c) {
   switch (c) {
     case ship::LandingCue::kRed: return "red";
@@ -151,18 +140,13 @@ std::string parse_ios_command(const nlohmann::json& body, int engine_count, IosR
   } else if (c == "afcs") {
     k.kind = K::kAfcs;
     std::uint32_t bits = 0;
-    const auto mode = [&](const char* key, std::uint32_t bit, bool fallback) {
-      if (bool_field(body, key, fallback, err)) bits |= bit;
-    };
-    mode("sas", tasks::kAfcsSas, true);
-    mode("attitude", tasks::kAfcsAttitude, false);
-    mode("altitude", tasks::kAfcsAltitude, false);
-    mode("radar_altitude", tasks::kAfcsRadarAltitude, false);
-    mode("heading", tasks::kAfcsHeading, false);
-    mode("airspeed", tasks::kAfcsAirspeed, false);
+    for (const auto& [bit, name] : tasks::kAfcsModeNames) {
+      if (bool_field(body, name, bit == tasks::kAfcsSas, err)) bits |= bit;  // SAS on unless said, holds off
+    }
     for (const auto& [key, v] : body.items()) {
-      if (err.empty() && key != "command" && key != "sas" && key != "attitude" && key != "altitude" &&
-          key != "radar_altitude" && key != "heading" && key != "airspeed") {
+      const bool known = key == "command" || std::any_of(tasks::kAfcsModeNames.begin(), tasks::kAfcsModeNames.end(),
+                                                         [&key](const tasks::AfcsModeName& m) { return key == m.name; });
+      if (err.empty() && !known) {
         err = fmt::format("unknown AFCS mode '{}' (sas, attitude, altitude, radar_altitude, heading, airspeed)", key);
       }
     }
@@ -330,7 +314,7 @@ struct IosServer::Impl {
       nlohmann::json axes = nlohmann::json::object();
       if (in->read(is) != 0) {
         for (std::size_t a = 0; a < hal::kAxisCount; ++a) {
-          axes[std::string(hal::axis_name(static_cast<hal::Axis>(a)))] = channel_name(is.axes[a].state);
+          axes[std::string(hal::axis_name(static_cast<hal::Axis>(a)))] = std::string(hal::channel_state_name(is.axes[a].state));
         }
       }
       j["inceptors"] = axes;

@@ -118,9 +118,8 @@ ControlsOut DynamicsTask::controls(const mission::Selection& sel, const hal::Inc
   return c;
 }
 
-void DynamicsTask::apply_commands(const rt::TickContext& ctx) noexcept {
+void DynamicsTask::apply_commands(const rt::TickContext& ctx, const SimClock::Phase& now) noexcept {
   InstructorLink& link = *io_.instructor;
-  const SimClock::Phase now = link.clock.at(ctx.tick);
   const double t = static_cast<double>(now.sim_tick) * ctx.dt_s;
   IosCommand c;
   for (int i = 0; i < 4 && link.commands.pop(c); ++i) {
@@ -234,8 +233,8 @@ void DynamicsTask::step(const rt::TickContext& ctx) noexcept {
     simulate(ctx);
     return;
   }
-  apply_commands(ctx);
   const SimClock::Phase p = io_.instructor->clock.at(ctx.tick);
+  apply_commands(ctx, p);
   if (p.restarts != restarts_) {
     restarts_ = p.restarts;
     apply_restart();

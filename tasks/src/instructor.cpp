@@ -67,7 +67,7 @@ std::uint64_t SimClock::frozen_ticks(std::uint64_t k) const noexcept {
 }
 
 std::uint64_t SimClock::plan(bool freeze, std::uint64_t k, bool* changed) noexcept {
-  const Boundary* last = plan_.count == 0 ? nullptr : &plan_.b[(plan_.count - 1) % kKept];
+  const Boundary* last = this->last();
   const bool frozen_now = last != nullptr && last->frozen;
   if (frozen_now == freeze) {
     if (changed != nullptr) *changed = false;
@@ -78,12 +78,12 @@ std::uint64_t SimClock::plan(bool freeze, std::uint64_t k, bool* changed) noexce
 }
 
 std::uint64_t SimClock::plan_restart(std::uint64_t k) noexcept {
-  const Boundary* last = plan_.count == 0 ? nullptr : &plan_.b[(plan_.count - 1) % kKept];
+  const Boundary* last = this->last();
   return add(last != nullptr && last->frozen, (last != nullptr ? last->restarts : 0) + 1, k);
 }
 
 std::uint64_t SimClock::add(bool freeze, std::uint32_t restarts, std::uint64_t k) noexcept {
-  const Boundary* last = plan_.count == 0 ? nullptr : &plan_.b[(plan_.count - 1) % kKept];
+  const Boundary* last = this->last();
   // The first multiple of kPhase at or after k + kLead, and after the last boundary.
   std::uint64_t t = (k + kLead + kPhase - 1) / kPhase * kPhase;
   if (last != nullptr && t <= last->tick) t = last->tick + kPhase;

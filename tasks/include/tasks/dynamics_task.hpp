@@ -84,7 +84,9 @@ class DynamicsTask final : public rt::Task {
   // while neither has published.
   void simulate(const rt::TickContext& ctx) noexcept;
   // At most a few commands per tick, each recorded in `instructor->applied`.
-  void apply_commands(const rt::TickContext& ctx) noexcept;
+  // `now`: the clock at this tick (no command changes it: a plan acts from
+  // at least SimClock::kLead ticks ahead).
+  void apply_commands(const rt::TickContext& ctx, const SimClock::Phase& now) noexcept;
   // The IOS's reset or reposition, at its boundary: the aircraft placed
   // relative to the deck where it is now, contact, landing and mission anew.
   void apply_restart() noexcept;

@@ -51,6 +51,17 @@ enum AfcsBits : std::uint32_t {
   kAfcsAirspeed = 1U << 5,
   kAfcsSetByIos = 1U << 7,
 };
+// Each mode's name, as the IOS's page, its commands and the event log say it.
+struct AfcsModeName {
+  std::uint32_t bit;
+  const char* name;
+};
+inline constexpr std::array<AfcsModeName, 6> kAfcsModeNames{{{kAfcsSas, "sas"},
+                                                            {kAfcsAttitude, "attitude"},
+                                                            {kAfcsAltitude, "altitude"},
+                                                            {kAfcsRadarAltitude, "radar_altitude"},
+                                                            {kAfcsHeading, "heading"},
+                                                            {kAfcsAirspeed, "airspeed"}}};
 
 enum class Failure : std::uint8_t {
   kEngine,          // one engine (c = 1..count): no torque, it runs down
@@ -147,6 +158,8 @@ class SimClock {
     std::uint32_t restarts = 0; // restarts planned up to this boundary
   };
   std::uint64_t add(bool freeze, std::uint32_t restarts, std::uint64_t k) noexcept;
+  // The newest boundary planned (the writer's copy), null before the first.
+  const Boundary* last() const noexcept { return plan_.count == 0 ? nullptr : &plan_.b[(plan_.count - 1) % kKept]; }
   static constexpr std::size_t kKept = 16;  // the newest boundaries: a task lags fewer than 16 freezes
   struct Plan {
     std::array<Boundary, kKept> b{};
