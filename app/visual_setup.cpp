@@ -20,6 +20,7 @@ hal::VisualLinkConfig to_link_config(const config::VisualConfig& c) {
   l.xplane_ship_index = c.xplane_ship_index;
   l.xplane_override_period_frames = c.xplane_override_period_frames;
   l.send_buffer_bytes = c.send_buffer_bytes;
+  l.scene_period_frames = c.scene_period_frames;
   return l;
 }
 

@@ -1,5 +1,6 @@
 #include "config/aircraft_config.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string_view>
 
@@ -86,6 +87,7 @@ heli::Params read_aircraft(const Document& doc) {
   tr.position_body_m = vec3(t, "position_body_m");
   tr.cant_rad = deg_to_rad(t.number_or("cant_deg", 0.0, Range::closed(-45, 45)));
   tr.inflow_time_constant_s = t.number_or("inflow_time_constant_s", 0.05, Range::positive());
+  tr.blade_count = static_cast<int>(t.integer_or("blade_count", 4, 1, 8));
 
   const Section hs = root.section("horizontal_stabilizer");
   p.horizontal_stabilizer = surface(hs);
@@ -117,6 +119,17 @@ heli::Params read_aircraft(const Document& doc) {
     gp.name = leg.string("name");
     gp.position_body_m = vec3(leg, "position_body_m");
     p.landing_gear.push_back(gp);
+  }
+
+  // [cockpit]: the pilot's eye point for a viewer. Without it, over the
+  // foremost wheel on the centreline, 2.5 m above its contact point.
+  if (auto c = root.optional_section("cockpit")) {
+    p.cockpit.pilot_eye_body_m = vec3(*c, "pilot_eye_body_m");
+  } else if (!p.landing_gear.empty()) {
+    const auto nose = std::max_element(p.landing_gear.begin(), p.landing_gear.end(), [](const auto& a, const auto& b) {
+      return a.position_body_m.x() < b.position_body_m.x();
+    });
+    p.cockpit.pilot_eye_body_m = {nose->position_body_m.x(), 0.0, nose->position_body_m.z() - 2.5};
   }
 
   if (auto err = heli::validate(p)) {

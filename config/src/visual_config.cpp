@@ -58,6 +58,7 @@ VisualConfig read_visual(const Section& v) {
         static_cast<std::uint32_t>(xp->integer_or("override_period_frames", c.xplane_override_period_frames, 1, 100000));
   }
   c.send_buffer_bytes = static_cast<std::int32_t>(v.integer_or("send_buffer_bytes", 0, 0, 16 * 1024 * 1024));
+  c.scene_period_frames = static_cast<std::uint32_t>(v.integer_or("scene_period_frames", c.scene_period_frames, 1, 100000));
   return c;
 }
 

@@ -9,6 +9,8 @@ namespace hsim::hal {
 
 namespace {
 
+using bytes::LeReader;
+using bytes::LeWriter;
 constexpr std::uint32_t kFlagWeightOnWheels = 1u << 0;
 
 // docs/hsim-visual.md: 8-byte header, 5 u64/f64 identification fields, 6 i64
@@ -16,44 +18,6 @@ constexpr std::uint32_t kFlagWeightOnWheels = 1u << 0;
 // version 2 adds the f64 UTC.
 static_assert(kHsimVisualBytes == 8 + 5 * 8 + 6 * 8 + 2 * 4 + 37 * 8 + 25 * 8 + 9 * 8 + 2 * 4 + 8);
 static_assert(kHsimVisualSendTimeOffset == 8 + 5 * 8 + 5 * 8);
-
-class LeWriter {
- public:
-  explicit LeWriter(std::byte* p) noexcept : p_(p) {}
-  void u16(std::uint16_t v) noexcept { bytes::put_le16(p_ + n_, v); n_ += 2; }
-  void u32(std::uint32_t v) noexcept { bytes::put_le32(p_ + n_, v); n_ += 4; }
-  void u64(std::uint64_t v) noexcept { bytes::put_le64(p_ + n_, v); n_ += 8; }
-  void i64(std::int64_t v) noexcept { u64(static_cast<std::uint64_t>(v)); }
-  void f64(double v) noexcept { bytes::put_le_f64(p_ + n_, v); n_ += 8; }
-  template <std::size_t N>
-  void f64s(const std::array<double, N>& a) noexcept {
-    for (double v : a) f64(v);
-  }
-  std::size_t size() const noexcept { return n_; }
-
- private:
-  std::byte* p_;
-  std::size_t n_ = 0;
-};
-
-class LeReader {
- public:
-  explicit LeReader(const std::byte* p) noexcept : p_(p) {}
-  std::uint16_t u16() noexcept { auto v = bytes::get_le16(p_ + n_); n_ += 2; return v; }
-  std::uint32_t u32() noexcept { auto v = bytes::get_le32(p_ + n_); n_ += 4; return v; }
-  std::uint64_t u64() noexcept { auto v = bytes::get_le64(p_ + n_); n_ += 8; return v; }
-  std::int64_t i64() noexcept { return static_cast<std::int64_t>(u64()); }
-  double f64() noexcept { auto v = bytes::get_le_f64(p_ + n_); n_ += 8; return v; }
-  template <std::size_t N>
-  void f64s(std::array<double, N>& a) noexcept {
-    for (double& v : a) v = f64();
-  }
-  void skip(std::size_t k) noexcept { n_ += k; }
-
- private:
-  const std::byte* p_;
-  std::size_t n_ = 0;
-};
 
 }  // namespace
 

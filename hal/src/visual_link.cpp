@@ -172,6 +172,10 @@ bool VisualLink::transmit(Destination& d, const Packet& p, VisualSendResult& r) 
   return false;
 }
 
+void VisualLink::set_scene(const VisualScene& scene) noexcept {
+  scene_.size = encode_hsim_scene(scene, first<kHsimSceneBytes>(scene_.bytes));
+}
+
 VisualSendResult VisualLink::send(const VisualFrame& f) noexcept {
   VisualSendResult r;
   constexpr double kDegPerRad = 180.0 / std::numbers::pi;
@@ -188,6 +192,10 @@ VisualSendResult VisualLink::send(const VisualFrame& f) noexcept {
         if (r.first_send_begin_ns == 0) r.first_send_begin_ns = t;
         set_hsim_visual_send_time(buf, t);
         transmit(d, d.pose, r);
+        if (scene_.size != 0 && config_.scene_period_frames > 0 &&
+            (d.frames_sent - 1) % config_.scene_period_frames == 0) {
+          transmit(d, scene_, r);
+        }
         break;
       }
       case VisualProtocol::kFlightGearFdm:

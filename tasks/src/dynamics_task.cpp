@@ -467,7 +467,7 @@ void DynamicsTask::assemble(SimState& s, const heli::Outputs& out, const common:
   s.ship_roll_rad = se.roll_rad;
   s.ship_pitch_rad = se.pitch_rad;
   s.ship_heave_m = ss.wf[2];
-  const auto summary = [](const ship::SeaParams& p) { return SeaSummary{p.hs_m, p.tp_s, p.toward_deg}; };
+  const auto summary = [](const ship::SeaParams& p) { return SeaSummary{p.hs_m, p.tp_s, p.toward_deg, p.seed}; };
   s.sea = summary(models_.ship.sea_params());
   s.sea_change_progress = models_.ship.sea_change_progress();
   if (s.sea_change_progress >= 0.0) s.sea_incoming = summary(models_.ship.incoming_sea_params());

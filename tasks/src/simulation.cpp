@@ -1,5 +1,7 @@
 #include "tasks/simulation.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -9,6 +11,7 @@
 #include "common/frames.hpp"
 #include "common/units.hpp"
 #include "mission/ship_relative.hpp"
+#include "rt/time.hpp"
 
 namespace hsim::tasks {
 
@@ -70,10 +73,13 @@ Simulation::Simulation(const SimSetup& setup) : setup_(setup), heli_(setup.aircr
     // Budget of the stick-to-display latency: one dynamics step. The HUD's
     // torque is a fraction of what all engines give at the nominal rotor speed.
     const auto& e = setup_.aircraft.engines;
+    // A run id a viewer tells runs apart by: the start's monotonic clock and the process.
+    const auto run_id = static_cast<std::uint64_t>(rt::monotonic_now()) ^ (static_cast<std::uint64_t>(::getpid()) << 40);
+    scene_ = visual_scene(setup_, run_id);
     visual_ = std::make_unique<VisualTask>(setup_.visual_link, setup_.visual_origin,
                                            static_cast<rt::Nanos>(std::llround(setup_.dt_s * 1e9)),
                                            std::max(1.0, e.count * e.max_power_W / setup_.aircraft.main_rotor.omega_nominal_radps),
-                                           VisualTask::Io{d.state, &d.visual_latency, &instructor_.clock});
+                                           VisualTask::Io{d.state, &d.visual_latency, &instructor_.clock, &scene_});
   }
   if (setup_.motion) {
     motion_ = std::make_unique<MotionTask>(*setup_.motion, setup_.dt_s, setup_.rig_links,

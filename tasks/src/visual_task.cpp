@@ -5,6 +5,7 @@
 
 #include "common/units.hpp"
 #include "rt/time.hpp"
+#include "tasks/sim_setup.hpp"
 
 namespace hsim::tasks {
 
@@ -19,9 +20,71 @@ hal::LandingCue hud_cue(ship::LandingCue c) noexcept {
 }
 }  // namespace
 
+namespace {
+std::array<double, 3> arr(const heli::Vec3& v) { return {v.x(), v.y(), v.z()}; }
+
+void set_sea(hal::VisualSceneSea& out, const ship::SeaParams& p) {
+  out.spectrum = p.hs_m > 0.0 ? (p.spectrum == ship::SpectrumKind::kJonswap ? 0u : 1u) : hal::kSceneSeaCalm;
+  out.n_frequencies = static_cast<std::uint32_t>(p.n_frequencies);
+  out.n_directions = static_cast<std::uint32_t>(p.n_directions);
+  out.seed = p.seed;
+  out.hs_m = p.hs_m;
+  out.tp_s = p.tp_s;
+  out.gamma = p.gamma;
+  out.toward_deg = p.toward_deg;
+  out.spreading_s = p.spreading_s;
+  out.omega_min_over_peak = p.omega_min_over_peak;
+  out.omega_max_over_peak = p.omega_max_over_peak;
+}
+}  // namespace
+
+hal::VisualScene visual_scene(const SimSetup& setup, std::uint64_t run_id) {
+  hal::VisualScene s;
+  s.run_id = run_id;
+  hal::set_scene_name(s.scenario, setup.scenario.name);
+  hal::set_scene_name(s.aircraft, setup.aircraft.name);
+  hal::set_scene_name(s.ship_name, setup.ship.name);
+  s.origin_latitude_rad = setup.visual_origin.latitude_rad;
+  s.origin_longitude_rad = setup.visual_origin.longitude_rad;
+  s.origin_altitude_m = setup.visual_origin.altitude_m;
+  s.max_torque_fraction = 1.0;
+  set_sea(s.sea, setup.sea);
+  const ship::Params& sh = setup.ship;
+  s.ship.length_pp_m = sh.hull.main.length_pp_m;
+  s.ship.beam_m = sh.hull.main.beam_m;
+  s.ship.draught_m = sh.hull.main.draught_m;
+  s.ship.spot_ship_m = arr(sh.deck.spot_ship_m);
+  s.ship.deck_x_aft_m = sh.deck.x_aft_m;
+  s.ship.deck_x_fwd_m = sh.deck.x_fwd_m;
+  s.ship.deck_half_width_m = sh.deck.half_width_m;
+  const heli::Params& a = setup.aircraft;
+  s.heli.blade_count = static_cast<std::uint32_t>(std::clamp(a.main_rotor.blade_count, 0, 8));
+  s.heli.tail_blade_count = static_cast<std::uint32_t>(std::clamp(a.tail_rotor.blade_count, 0, 8));
+  s.heli.rotor_radius_m = a.main_rotor.radius_m;
+  s.heli.shaft_tilt_fwd_rad = a.main_rotor.shaft_tilt_fwd_rad;
+  s.heli.hub_body_m = arr(a.main_rotor.hub_position_body_m);
+  s.heli.tail_rotor_radius_m = a.tail_rotor.radius_m;
+  s.heli.tail_hub_body_m = arr(a.tail_rotor.position_body_m);
+  s.heli.pilot_eye_body_m = arr(a.cockpit.pilot_eye_body_m);
+  // The foremost wheel and the starboard main wheel (the other is mirrored).
+  for (const heli::GearPoint& g : a.landing_gear) {
+    if (g.position_body_m.x() > s.heli.nose_gear_body_m[0] || s.heli.nose_gear_body_m[2] == 0.0) {
+      s.heli.nose_gear_body_m = arr(g.position_body_m);
+    }
+    if (g.position_body_m.y() > 0.0) s.heli.main_gear_body_m = arr(g.position_body_m);
+  }
+  return s;
+}
+
 VisualTask::VisualTask(const hal::VisualLinkConfig& link, const hal::VisualOrigin& origin, rt::Nanos budget_ns,
                        double max_torque_Nm, Io io)
-    : link_(link), latency_(budget_ns), origin_(origin), max_torque_Nm_(max_torque_Nm), io_(io) {}
+    : link_(link), latency_(budget_ns), origin_(origin), max_torque_Nm_(max_torque_Nm), io_(io) {
+  if (io_.scene != nullptr) {
+    scene_ = *io_.scene;
+    if (scene_.sea.spectrum != hal::kSceneSeaCalm) sea_spectrum_ = scene_.sea.spectrum;
+    link_.set_scene(scene_);
+  }
+}
 
 hal::VisualFrame VisualTask::frame(const SimState& s) noexcept {
   hal::VisualFrame f;
@@ -71,6 +134,18 @@ hal::VisualFrame VisualTask::frame(const SimState& s) noexcept {
 void VisualTask::step(const rt::TickContext& ctx) noexcept {
   SimState s;
   if (io_.state_sub.read(s) == 0) return;
+  // An instructor's new sea (in the state once its cross-fade is over): the
+  // scene's sea follows, so a viewer draws the waves that move the ship.
+  if (link_.has_scene() && (s.sea.seed != scene_.sea.seed || s.sea.hs_m != scene_.sea.hs_m ||
+                            s.sea.tp_s != scene_.sea.tp_s || s.sea.toward_deg != scene_.sea.toward_deg)) {
+    scene_.sea.seed = s.sea.seed;
+    scene_.sea.hs_m = s.sea.hs_m;
+    scene_.sea.tp_s = s.sea.tp_s;
+    scene_.sea.toward_deg = s.sea.toward_deg;
+    scene_.sea.spectrum = s.sea.hs_m > 0.0 ? sea_spectrum_ : hal::kSceneSeaCalm;
+    ++scene_.revision;
+    link_.set_scene(scene_);
+  }
   hal::VisualFrame f = frame(s);
   hal::complete_visual_frame(f, origin_);
   const hal::VisualSendResult r = link_.send(f);

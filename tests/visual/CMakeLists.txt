@@ -4,6 +4,9 @@ hsim_test(test_visual_codec LABEL unit
 hsim_test(test_visual_link LABEL integration
   SOURCES test_visual_link.cpp
   LIBS hsim_hal hsim_alloc_counter)
+hsim_test(test_visual_scene LABEL integration
+  SOURCES test_visual_scene.cpp
+  LIBS hsim_hal hsim_alloc_counter)
 hsim_test(test_visual_latency LABEL unit
   SOURCES test_visual_latency.cpp
   LIBS hsim_hal hsim_alloc_counter)

@@ -168,6 +168,18 @@ with tempfile.TemporaryDirectory() as tmp:
     hv = drain(hv_rx)
     if not hv:
         fail("no hsim-visual frame from the run with the scenario's place")
+    # The scene datagrams (HSVD, docs/hsim-visual.md) go with one frame in 16,
+    # the first with the first frame; they carry the scenario's world origin.
+    scenes = [p for p in hv if p[:4] == b"HSVD"]
+    hv = [p for p in hv if p[:4] != b"HSVD"]
+    if not scenes or len(scenes) != (len(hv) + 15) // 16:
+        fail(f"{len(scenes)} scene datagrams with {len(hv)} frames, expected one with every 16th frame")
+    for pkt in scenes:
+        version, length = struct.unpack_from("<HH", pkt, 4)
+        olat, olon = struct.unpack_from("<2d", pkt, 168)
+        if (version, length, len(pkt)) != (1, 504, 504) or abs(math.degrees(olat) + 33.9) > 1e-9 or \
+                abs(math.degrees(olon) - 18.4) > 1e-9:
+            fail(f"scene datagram v{version} length {length} origin {math.degrees(olat)} {math.degrees(olon)}")
     for pkt in hv:
         magic, version, length = struct.unpack_from("<4sHH", pkt, 0)
         if (magic, version, length, len(pkt)) != (b"HSVF", 2, 688, 688):

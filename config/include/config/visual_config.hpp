@@ -40,6 +40,7 @@ struct VisualConfig {
   std::int32_t xplane_ship_index = 1;
   std::uint32_t xplane_override_period_frames = 64;
   std::int32_t send_buffer_bytes = 0;
+  std::uint32_t scene_period_frames = 16;  // hsim-visual: the scene datagram with one frame in N
 };
 
 inline constexpr std::uint16_t kDefaultHsimVisualPort = 5600;

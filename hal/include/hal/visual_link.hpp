@@ -20,6 +20,7 @@
 
 #include "hal/visual_codec.hpp"
 #include "hal/visual_frame.hpp"
+#include "hal/visual_scene.hpp"
 
 namespace hsim::hal {
 
@@ -52,6 +53,10 @@ struct VisualLinkConfig {
   std::int32_t xplane_ship_index = 1;        // X-Plane aircraft slot for the ship; -1 = do not send the ship
   std::uint32_t xplane_override_period_frames = 64;  // re-send override_planepath etc. every N frames
   int send_buffer_bytes = 0;                 // SO_SNDBUF; 0 = kernel default
+  // hsim-visual: the scene datagram (set_scene) follows the frame datagram
+  // every this many frames sent to the destination (16: four times a second
+  // at the default 64 Hz), so a viewer started late learns the scene quickly.
+  std::uint32_t scene_period_frames = 16;
 };
 
 class VisualLinkError : public std::runtime_error {
@@ -88,6 +93,12 @@ class VisualLink {
   // allocates; timestamps with CLOCK_MONOTONIC.
   VisualSendResult send(const VisualFrame& frame) noexcept;
 
+  // The scene description sent to hsim-visual destinations from the next
+  // frame on (encoded here, once; a changed scene is encoded again). Never
+  // blocks, never allocates: may be called from the periodic path.
+  void set_scene(const VisualScene& scene) noexcept;
+  bool has_scene() const noexcept { return scene_.size != 0; }
+
   std::size_t destination_count() const noexcept { return dest_.size(); }
   const VisualDestination& destination(std::size_t i) const noexcept { return dest_[i].where; }
   const VisualDestinationStats& stats(std::size_t i) const noexcept { return dest_[i].stats; }
@@ -122,6 +133,7 @@ class VisualLink {
   VisualLinkConfig config_;
   FgMpIdentity fg_ship_id_{};
   std::vector<Destination> dest_;  // sized once in the constructor
+  Packet scene_;                   // hsim-visual-scene; size 0 until set_scene
   std::uint64_t frames_ = 0;
 };
 

@@ -24,6 +24,7 @@ struct SeaSummary {
   double hs_m = 0.0;        // significant wave height
   double tp_s = 0.0;        // peak period
   double toward_deg = 0.0;  // mean direction the waves travel toward, deg true
+  std::uint64_t seed = 0;   // of its realisation (ship::SeaParams::seed)
   double from_deg() const noexcept { return reciprocal_deg(toward_deg); }
 };
 

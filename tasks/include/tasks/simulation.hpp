@@ -120,6 +120,7 @@ class Simulation {
   std::unique_ptr<DynamicsTask> dynamics_;
   std::unique_ptr<SasTask> sas_;
   std::unique_ptr<AutopilotTask> autopilot_;
+  hal::VisualScene scene_{};  // what the visual task describes to a viewer
   std::unique_ptr<VisualTask> visual_;
   std::unique_ptr<MotionTask> motion_;
   std::unique_ptr<LoadingTask> loading_;

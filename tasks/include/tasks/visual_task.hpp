@@ -12,12 +12,17 @@
 #include "hal/visual_geodesy.hpp"
 #include "hal/visual_latency.hpp"
 #include "hal/visual_link.hpp"
+#include "hal/visual_scene.hpp"
 #include "rt/executive.hpp"
 #include "rt/latest.hpp"
 #include "tasks/instructor.hpp"
 #include "tasks/messages.hpp"
 
 namespace hsim::tasks {
+
+struct SimSetup;
+// The scene a run's setup describes (hal/visual_scene.hpp), with its run id.
+hal::VisualScene visual_scene(const SimSetup& setup, std::uint64_t run_id);
 
 // One visual frame over the stick-to-display budget, with its breakdown.
 struct LatencyViolation {
@@ -32,6 +37,9 @@ class VisualTask final : public rt::Task {
     const rt::Latest<SimState>& state_sub;
     rt::Latest<VisualLatencyReport>* visual_latency_pub = nullptr;  // null: not published
     const SimClock* clock = nullptr;  // the IOS's freeze clock; null: never frozen
+    // The scene description sent with the frames (hsim-visual destinations);
+    // null: none. Its sea follows the state's (an instructor's new sea).
+    const hal::VisualScene* scene = nullptr;
   };
   // The percentiles scan the histogram: every this many frames, not every frame.
   static constexpr std::uint64_t kPercentileEvery = 64;
@@ -45,6 +53,7 @@ class VisualTask final : public rt::Task {
   hal::VisualFrame frame(const SimState& s) noexcept;
 
   const hal::VisualLink& link() const noexcept { return link_; }
+  const hal::VisualScene& scene() const noexcept { return scene_; }
   const hal::LatencyMonitor& latency() const noexcept { return latency_; }
   // The first kMaxViolations frames over the budget (the monitor counts all).
   static constexpr std::size_t kMaxViolations = 256;
@@ -59,6 +68,8 @@ class VisualTask final : public rt::Task {
   std::array<LatencyViolation, kMaxViolations> violations_{};  // fixed storage
   std::size_t violation_count_ = 0;
   std::uint64_t seq_ = 0;
+  hal::VisualScene scene_{};
+  std::uint32_t sea_spectrum_ = 0;  // of a sea with waves (the scenario's; JONSWAP if it was calm)
   VisualLatencyReport report_{};
   std::int64_t last_measured_end_ns_ = 0;  // the dynamics step of the newest frame measured
 };

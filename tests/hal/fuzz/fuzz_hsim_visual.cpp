@@ -1,4 +1,4 @@
-// libFuzzer: the hsim-visual decoder (docs/hsim-visual.md) and the FGNetFDM
+// libFuzzer: the hsim-visual frame and scene decoders (docs/hsim-visual.md) and the FGNetFDM
 // pose reader (FlightGear's echo, tools/latency/stick-to-display reads the
 // same). Any datagram gives a status, never a read past its end; a frame
 // that decodes re-encodes to one that decodes to the same bytes.
@@ -10,6 +10,7 @@
 #include <span>
 
 #include "hal/visual_codec.hpp"
+#include "hal/visual_scene.hpp"
 
 using namespace hsim::hal;
 
@@ -17,6 +18,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::span<const std::byte> in(reinterpret_cast<const std::byte*>(data), size);
   FgNetFdmPose pose;
   if (decode_fgnetfdm_pose(in, pose) && pose.tag >= kFgFrameTagModulus) std::abort();
+  VisualScene sc;
+  if (decode_hsim_scene(in, sc) == SceneDecodeStatus::kOk) {
+    if (size != kHsimSceneBytes || sc.heli.blade_count > 8 || sc.scenario.back() != '\0') std::abort();
+    std::array<std::byte, kHsimSceneBytes> b{};
+    if (encode_hsim_scene(sc, b) != kHsimSceneBytes) std::abort();
+    VisualScene again;
+    if (decode_hsim_scene(b, again) != SceneDecodeStatus::kOk || std::memcmp(&again, &sc, sizeof sc) != 0) std::abort();
+  }
   VisualFrame f;
   if (decode_hsim_visual(in, f) != HsimDecodeStatus::kOk) return 0;
   if (size != kHsimVisualBytes) std::abort();

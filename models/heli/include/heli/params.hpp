@@ -115,6 +115,7 @@ struct TailRotor {
   Vec3 position_body_m = Vec3::Zero();
   double cant_rad = 0.0;              // thrust axis tilted up from the lateral axis
   double inflow_time_constant_s = 0.05;
+  int blade_count = 4;                // drawn by a viewer; the model is a disc (momentum theory)
 };
 
 struct Surface {
@@ -141,9 +142,16 @@ struct GearPoint {
   Vec3 position_body_m = Vec3::Zero();
 };
 
+// Where the pilot looks from: the viewer's cockpit eye point (the model
+// does not use it).
+struct Cockpit {
+  Vec3 pilot_eye_body_m = Vec3::Zero();
+};
+
 struct Params {
   std::string name;
   Fuselage fuselage;
+  Cockpit cockpit;
   MainRotor main_rotor;
   TailRotor tail_rotor;
   Surface horizontal_stabilizer;

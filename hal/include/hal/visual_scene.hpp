@@ -1,0 +1,98 @@
+#pragma once
+// The scene description an image generator needs besides the per-frame pose:
+// which run, the world origin, the sea (the same spectrum, seed and component
+// counts the ship's sea was built from, so a viewer can rebuild the same
+// components with models/ship), the ship's hull and deck, and the
+// helicopter's geometry. Sent as the "hsim-visual-scene" datagram (magic
+// HSVD, docs/hsim-visual.md, "Scene datagram") a few times a second next to
+// the frames, so a viewer started late catches up within a fraction of a
+// second. Plain doubles and fixed arrays, as VisualFrame; no Eigen, no models.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string_view>
+#include <type_traits>
+
+namespace hsim::hal {
+
+inline constexpr std::size_t kSceneNameBytes = 48;  // NUL-padded UTF-8
+
+// The sea as ship::SeaParams gives it. spectrum: 0 JONSWAP, 1 Pierson-Moskowitz,
+// 2 calm (no waves: the other fields are then 0).
+struct VisualSceneSea {
+  std::uint32_t spectrum = 2;
+  std::uint32_t n_frequencies = 0;
+  std::uint32_t n_directions = 0;
+  std::uint64_t seed = 0;
+  double hs_m = 0.0;
+  double tp_s = 0.0;
+  double gamma = 0.0;
+  double toward_deg = 0.0;       // mean direction the waves travel toward, NED from north
+  double spreading_s = 0.0;      // cos^(2s) exponent
+  double omega_min_over_peak = 0.0;
+  double omega_max_over_peak = 0.0;
+};
+inline constexpr std::uint32_t kSceneSeaCalm = 2;
+
+struct VisualSceneShip {
+  double length_pp_m = 0.0;      // length between perpendiculars, about the reference point
+  double beam_m = 0.0;
+  double draught_m = 0.0;
+  std::array<double, 3> spot_ship_m{};  // landing spot, ship FRD from the reference point (z up negative)
+  // Flight deck rectangle about the spot, in deck axes (x to the bow).
+  double deck_x_aft_m = 0.0;
+  double deck_x_fwd_m = 0.0;
+  double deck_half_width_m = 0.0;
+};
+
+struct VisualSceneAircraft {
+  std::uint32_t blade_count = 0;       // main rotor
+  std::uint32_t tail_blade_count = 0;
+  double rotor_radius_m = 0.0;
+  double shaft_tilt_fwd_rad = 0.0;
+  std::array<double, 3> hub_body_m{};        // body FRD from the CG
+  double tail_rotor_radius_m = 0.0;
+  std::array<double, 3> tail_hub_body_m{};
+  std::array<double, 3> pilot_eye_body_m{};  // the pilot's design eye point
+  std::array<double, 3> nose_gear_body_m{};  // wheel contact points: the fuselage is drawn over them
+  std::array<double, 3> main_gear_body_m{};  // one main wheel (the other mirrored in y)
+};
+
+struct VisualScene {
+  std::uint64_t run_id = 0;     // new for every hsim run: a viewer resets what it learnt when it changes
+  std::uint32_t revision = 0;   // +1 whenever the description changes within a run (an instructor's new sea)
+  std::array<char, kSceneNameBytes> scenario{};
+  std::array<char, kSceneNameBytes> aircraft{};
+  std::array<char, kSceneNameBytes> ship_name{};
+  double origin_latitude_rad = 0.0;   // the world origin (hal::VisualOrigin)
+  double origin_longitude_rad = 0.0;
+  double origin_altitude_m = 0.0;
+  double max_torque_fraction = 0.0;   // torque limit shown on the gauges (1 = maximum continuous)
+  VisualSceneSea sea;
+  VisualSceneShip ship;
+  VisualSceneAircraft heli;
+};
+static_assert(std::is_trivially_copyable_v<VisualScene>);
+
+// Copies text into a name field, cut at the field's size minus its NUL.
+void set_scene_name(std::array<char, kSceneNameBytes>& field, std::string_view text) noexcept;
+std::string_view scene_name(const std::array<char, kSceneNameBytes>& field) noexcept;
+
+inline constexpr std::array<std::uint8_t, 4> kHsimSceneMagic{'H', 'S', 'V', 'D'};
+inline constexpr std::uint16_t kHsimSceneVersion = 1;
+inline constexpr std::size_t kHsimSceneBytes = 8 + 8 + 4 + 4 + 3 * kSceneNameBytes + 4 * 8 +  // header, ids, names, origin
+                                               (4 * 4 + 8 + 7 * 8) +                        // sea (u32 x3 + pad, seed, 7 f64)
+                                               (3 * 8 + 3 * 8 + 3 * 8) +                    // ship
+                                               (2 * 4 + 2 * 8 + 3 * 8 + 8 + 4 * 3 * 8);     // aircraft
+
+std::size_t encode_hsim_scene(const VisualScene& s, std::span<std::byte, kHsimSceneBytes> out) noexcept;
+
+enum class SceneDecodeStatus : std::uint8_t { kOk, kTooShort, kBadMagic, kBadVersion, kBadLength, kBadValue };
+const char* to_string(SceneDecodeStatus s) noexcept;
+// Accepts exactly version 1 of exactly kHsimSceneBytes, with its names
+// NUL-terminated, a known spectrum, blade counts of 0..8 and finite reals
+// (kBadValue otherwise: a viewer never builds a sea or a mesh from garbage).
+SceneDecodeStatus decode_hsim_scene(std::span<const std::byte> datagram, VisualScene& out) noexcept;
+
+}  // namespace hsim::hal
