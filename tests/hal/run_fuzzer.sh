@@ -12,7 +12,7 @@ hal="$src/hal/src"
 common=("$hal/can_decoder.cpp" "$hal/inceptor_calibration.cpp" "$hal/inceptor_rig.cpp" "$hal/inceptor_sample.cpp"
         "$hal/udp_inceptor_datagram.cpp" "$hal/hidraw_descriptor.cpp" "$hal/hidraw_source.cpp"
         "$hal/evdev_decoder.cpp" "$hal/loading_protocol.cpp" "$hal/motion_frame.cpp" "$hal/visual_hsim.cpp"
-        "$hal/visual_fgnetfdm.cpp" "$hal/visual_geodesy.cpp")
+        "$hal/visual_fgnetfdm.cpp" "$hal/visual_geodesy.cpp" "$hal/visual_scene.cpp")
 sources=("$src/tests/hal/fuzz/fuzz_$name.cpp")
 includes=(-I"$src/hal/include" -I"$src/rt/include")
 flags=(-std=c++20 -O1 -g -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined)
@@ -73,7 +73,8 @@ case "$name" in
   motion_datagram) { printf 'HSMO\x01\x00\x01\x03\x07\x00\x00\x00'; head -c 56 /dev/zero; } > "$work/corpus_$name/seed1"
                    { printf 'HSMO\x01\x00\x02\x01\x07\x00\x00\x00'; head -c 36 /dev/zero; } > "$work/corpus_$name/seed2" ;;
   hsim_visual) { printf 'HSVF\x02\x00\xb0\x02'; head -c 680 /dev/zero; } > "$work/corpus_$name/seed1"
-               { printf '\x00\x00\x00\x18'; head -c 404 /dev/zero; } > "$work/corpus_$name/seed2" ;;
+               { printf '\x00\x00\x00\x18'; head -c 404 /dev/zero; } > "$work/corpus_$name/seed2"
+               { printf 'HSVD\x01\x00\xf8\x01'; head -c 496 /dev/zero; } > "$work/corpus_$name/seed3" ;;
   toml_visual) cp "$src/config/rig/flightgear.toml" "$work/corpus_$name/seed1"
                printf '[place]\nlatitude_deg = 43.95\nutc = 2026-06-21T08:00:00Z\n' > "$work/corpus_$name/seed2" ;;
   hid_descriptor) printf '\x10\x05\x01\x09\x04\xa1\x01\x09\x30\x15\x00\x26\xff\x03\x75\x10\x95\x01\x81\x02\xc0\xff\x01' > "$work/corpus_$name/seed1" ;;
