@@ -44,6 +44,7 @@ add_subdirectory(models)
 add_subdirectory(hal)
 add_subdirectory(config)
 add_subdirectory(tasks)
+add_subdirectory(viewer)
 add_subdirectory(app)
 add_subdirectory(tools)
 

@@ -4,7 +4,7 @@ file(GLOB _cmd_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMA
      ${CMAKE_CURRENT_SOURCE_DIR}/ios/*.cpp)
 add_executable(hsim ${_cmd_sources})
 target_include_directories(hsim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(hsim PRIVATE hsim_tasks hsim_hal hsim_config hsim_rt CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
+target_link_libraries(hsim PRIVATE hsim_tasks hsim_hal hsim_config hsim_rt hsim_viewer CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
                                    PkgConfig::HTTPLIB)
 foreach(_m IN ITEMS heli ship contact afcs pilot motion loading controls hq)
   if(TARGET hsim_models_${_m})

@@ -10,7 +10,7 @@
 
 namespace hsim::hal {
 
-static_assert(kHsimSceneBytes == 504);
+static_assert(kHsimSceneBytes == 520);
 
 void set_scene_name(std::array<char, kSceneNameBytes>& field, std::string_view text) noexcept {
   field.fill('\0');
@@ -27,6 +27,8 @@ namespace {
 using bytes::LeReader;
 using bytes::LeWriter;
 
+constexpr std::uint32_t kFlagRotorClockwise = 1u << 0;
+
 void put3(LeWriter& w, const std::array<double, 3>& v) noexcept { w.f64s(v); }
 }  // namespace
 
@@ -37,7 +39,7 @@ std::size_t encode_hsim_scene(const VisualScene& s, std::span<std::byte, kHsimSc
   w.u16(static_cast<std::uint16_t>(kHsimSceneBytes));  // 6
   w.u64(s.run_id);                                     // 8
   w.u32(s.revision);                                   // 16
-  w.u32(0);                                            // 20 reserved
+  w.u32(s.heli.rotor_clockwise ? kFlagRotorClockwise : 0u);  // 20 flags
   w.raw(s.scenario.data(), kSceneNameBytes);           // 24
   w.raw(s.aircraft.data(), kSceneNameBytes);           // 72
   w.raw(s.ship_name.data(), kSceneNameBytes);          // 120
@@ -77,7 +79,9 @@ std::size_t encode_hsim_scene(const VisualScene& s, std::span<std::byte, kHsimSc
   put3(w, h.pilot_eye_body_m);                         // 432
   put3(w, h.nose_gear_body_m);                         // 456
   put3(w, h.main_gear_body_m);                         // 480
-  return 4 + w.size();                                 // 504
+  w.f64(h.rotor_omega_nominal_radps);                  // 504
+  w.f64(s.dynamics_dt_s);                              // 512
+  return 4 + w.size();                                 // 520
 }
 
 const char* to_string(SceneDecodeStatus s) noexcept {
@@ -87,7 +91,7 @@ const char* to_string(SceneDecodeStatus s) noexcept {
     case SceneDecodeStatus::kBadMagic: return "magic is not HSVD";
     case SceneDecodeStatus::kBadVersion: return "unsupported version";
     case SceneDecodeStatus::kBadLength: return "length field does not match the datagram or the version";
-    case SceneDecodeStatus::kBadValue: return "a name without its NUL, an unknown spectrum, a blade count over 8 or a real that is not finite";
+    case SceneDecodeStatus::kBadValue: return "an unknown flag, a name without its NUL, an unknown spectrum, a blade count over 8 or a real that is not finite";
   }
   return "?";
 }
@@ -110,7 +114,8 @@ SceneDecodeStatus decode_hsim_scene(std::span<const std::byte> d, VisualScene& o
   VisualScene s;
   s.run_id = r.u64();
   s.revision = r.u32();
-  r.u32();
+  const std::uint32_t flags = r.u32();
+  s.heli.rotor_clockwise = (flags & kFlagRotorClockwise) != 0;
   r.raw(s.scenario.data(), kSceneNameBytes);
   r.raw(s.aircraft.data(), kSceneNameBytes);
   r.raw(s.ship_name.data(), kSceneNameBytes);
@@ -150,13 +155,15 @@ SceneDecodeStatus decode_hsim_scene(std::span<const std::byte> d, VisualScene& o
   r.f64s(h.pilot_eye_body_m);
   r.f64s(h.nose_gear_body_m);
   r.f64s(h.main_gear_body_m);
-  const bool ok = named(s.scenario) && named(s.aircraft) && named(s.ship_name) && a.spectrum <= kSceneSeaCalm &&
+  h.rotor_omega_nominal_radps = r.f64();
+  s.dynamics_dt_s = r.f64();
+  const bool ok = (flags & ~kFlagRotorClockwise) == 0 && named(s.scenario) && named(s.aircraft) && named(s.ship_name) && a.spectrum <= kSceneSeaCalm &&
                   h.blade_count <= 8 && h.tail_blade_count <= 8 &&
                   finite({s.origin_latitude_rad, s.origin_longitude_rad, s.origin_altitude_m, s.max_torque_fraction,
                           a.hs_m, a.tp_s, a.gamma, a.toward_deg, a.spreading_s, a.omega_min_over_peak,
                           a.omega_max_over_peak, sh.length_pp_m, sh.beam_m, sh.draught_m, sh.deck_x_aft_m,
                           sh.deck_x_fwd_m, sh.deck_half_width_m, h.rotor_radius_m, h.shaft_tilt_fwd_rad,
-                          h.tail_rotor_radius_m}) &&
+                          h.tail_rotor_radius_m, h.rotor_omega_nominal_radps, s.dynamics_dt_s}) &&
                   finite3(sh.spot_ship_m) && finite3(h.hub_body_m) && finite3(h.tail_hub_body_m) &&
                   finite3(h.pilot_eye_body_m) && finite3(h.nose_gear_body_m) && finite3(h.main_gear_body_m);
   if (!ok) return SceneDecodeStatus::kBadValue;

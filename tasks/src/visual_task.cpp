@@ -48,6 +48,7 @@ hal::VisualScene visual_scene(const SimSetup& setup, std::uint64_t run_id) {
   s.origin_longitude_rad = setup.visual_origin.longitude_rad;
   s.origin_altitude_m = setup.visual_origin.altitude_m;
   s.max_torque_fraction = 1.0;
+  s.dynamics_dt_s = setup.dt_s;
   set_sea(s.sea, setup.sea);
   const ship::Params& sh = setup.ship;
   s.ship.length_pp_m = sh.hull.main.length_pp_m;
@@ -58,9 +59,11 @@ hal::VisualScene visual_scene(const SimSetup& setup, std::uint64_t run_id) {
   s.ship.deck_x_fwd_m = sh.deck.x_fwd_m;
   s.ship.deck_half_width_m = sh.deck.half_width_m;
   const heli::Params& a = setup.aircraft;
+  s.heli.rotor_clockwise = a.main_rotor.rotation < 0;
   s.heli.blade_count = static_cast<std::uint32_t>(std::clamp(a.main_rotor.blade_count, 0, 8));
   s.heli.tail_blade_count = static_cast<std::uint32_t>(std::clamp(a.tail_rotor.blade_count, 0, 8));
   s.heli.rotor_radius_m = a.main_rotor.radius_m;
+  s.heli.rotor_omega_nominal_radps = a.main_rotor.omega_nominal_radps;
   s.heli.shaft_tilt_fwd_rad = a.main_rotor.shaft_tilt_fwd_rad;
   s.heli.hub_body_m = arr(a.main_rotor.hub_position_body_m);
   s.heli.tail_rotor_radius_m = a.tail_rotor.radius_m;

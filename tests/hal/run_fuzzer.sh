@@ -74,7 +74,7 @@ case "$name" in
                    { printf 'HSMO\x01\x00\x02\x01\x07\x00\x00\x00'; head -c 36 /dev/zero; } > "$work/corpus_$name/seed2" ;;
   hsim_visual) { printf 'HSVF\x02\x00\xb0\x02'; head -c 680 /dev/zero; } > "$work/corpus_$name/seed1"
                { printf '\x00\x00\x00\x18'; head -c 404 /dev/zero; } > "$work/corpus_$name/seed2"
-               { printf 'HSVD\x01\x00\xf8\x01'; head -c 496 /dev/zero; } > "$work/corpus_$name/seed3" ;;
+               { printf 'HSVD\x01\x00\x08\x02'; head -c 512 /dev/zero; } > "$work/corpus_$name/seed3" ;;
   toml_visual) cp "$src/config/rig/flightgear.toml" "$work/corpus_$name/seed1"
                printf '[place]\nlatitude_deg = 43.95\nutc = 2026-06-21T08:00:00Z\n' > "$work/corpus_$name/seed2" ;;
   hid_descriptor) printf '\x10\x05\x01\x09\x04\xa1\x01\x09\x30\x15\x00\x26\xff\x03\x75\x10\x95\x01\x81\x02\xc0\xff\x01' > "$work/corpus_$name/seed1" ;;

@@ -177,7 +177,7 @@ with tempfile.TemporaryDirectory() as tmp:
     for pkt in scenes:
         version, length = struct.unpack_from("<HH", pkt, 4)
         olat, olon = struct.unpack_from("<2d", pkt, 168)
-        if (version, length, len(pkt)) != (1, 504, 504) or abs(math.degrees(olat) + 33.9) > 1e-9 or \
+        if (version, length, len(pkt)) != (1, 520, 520) or abs(math.degrees(olat) + 33.9) > 1e-9 or \
                 abs(math.degrees(olon) - 18.4) > 1e-9:
             fail(f"scene datagram v{version} length {length} origin {math.degrees(olat)} {math.degrees(olon)}")
     for pkt in hv:

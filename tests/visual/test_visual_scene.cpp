@@ -31,6 +31,7 @@ VisualScene sample_scene() {
   s.max_torque_fraction = 1.1;
   s.sea = {0, 100, 24, 42, 3.25, 9.7, 3.3, 210.0, 1.0, 0.5, 5.0};
   s.ship = {135.0, 19.7, 5.0, {-55.0, 0.0, -6.0}, -12.0, 10.0, 8.5};
+  s.heli.rotor_clockwise = true;
   s.heli.blade_count = 5;
   s.heli.tail_blade_count = 4;
   s.heli.rotor_radius_m = 9.295;
@@ -41,6 +42,8 @@ VisualScene sample_scene() {
   s.heli.pilot_eye_body_m = {5.87, 0.65, -0.60};
   s.heli.nose_gear_body_m = {5.57, 0.0, 1.90};
   s.heli.main_gear_body_m = {-1.40, 2.25, 1.90};
+  s.heli.rotor_omega_nominal_radps = 21.98;
+  s.dynamics_dt_s = 0.00259872;
   return s;
 }
 
@@ -60,7 +63,8 @@ TEST(VisualScene, FieldsSitAtTheirDocumentedOffsets) {
   const auto b = encoded(sample_scene());
   EXPECT_EQ(std::memcmp(b.data(), "HSVD", 4), 0);
   EXPECT_EQ(static_cast<unsigned>(b[4]), 1u);
-  EXPECT_EQ(static_cast<unsigned>(b[6]) | (static_cast<unsigned>(b[7]) << 8), 504u);
+  EXPECT_EQ(static_cast<unsigned>(b[6]) | (static_cast<unsigned>(b[7]) << 8), 520u);
+  EXPECT_EQ(static_cast<unsigned>(b[20]), 1u);  // flags: clockwise rotor
   EXPECT_EQ(std::string(reinterpret_cast<const char*>(b.data() + 24)), "sea state 5, port quarter");
   EXPECT_EQ(std::string(reinterpret_cast<const char*>(b.data() + 120)), "FREMM-class frigate");
   EXPECT_EQ(f64_at(b, 168), 0.7);
@@ -78,7 +82,9 @@ TEST(VisualScene, FieldsSitAtTheirDocumentedOffsets) {
   EXPECT_EQ(f64_at(b, 376), 0.15);
   EXPECT_EQ(f64_at(b, 408), -11.30);
   EXPECT_EQ(f64_at(b, 432), 5.87);
-  EXPECT_EQ(f64_at(b, 496), 1.90);  // main gear z, the last field
+  EXPECT_EQ(f64_at(b, 496), 1.90);  // main gear z
+  EXPECT_EQ(f64_at(b, 504), 21.98);
+  EXPECT_EQ(f64_at(b, 512), 0.00259872);  // the last field
 }
 
 TEST(VisualScene, EveryFieldRoundTrips) {
@@ -108,10 +114,13 @@ TEST(VisualScene, ForeignAndDamagedDatagramsAreRefusedWithTheirReason) {
   b = good;
   b[4] = std::byte{2};
   EXPECT_EQ(decode_hsim_scene(b, d), SceneDecodeStatus::kBadVersion);
-  EXPECT_EQ(decode_hsim_scene(std::span(good).first(503), d), SceneDecodeStatus::kBadLength);
+  EXPECT_EQ(decode_hsim_scene(std::span(good).first(519), d), SceneDecodeStatus::kBadLength);
   std::vector<std::byte> longer(good.begin(), good.end());
   longer.push_back(std::byte{0});
   EXPECT_EQ(decode_hsim_scene(longer, d), SceneDecodeStatus::kBadLength);
+  b = good;
+  b[21] = std::byte{1};  // an unknown flag
+  EXPECT_EQ(decode_hsim_scene(b, d), SceneDecodeStatus::kBadValue);
   b = good;
   b[24 + 47] = std::byte{'x'};  // scenario name without its NUL
   EXPECT_EQ(decode_hsim_scene(b, d), SceneDecodeStatus::kBadValue);

@@ -47,6 +47,7 @@ struct VisualSceneShip {
 };
 
 struct VisualSceneAircraft {
+  bool rotor_clockwise = false;        // main rotor seen from above (scene flags bit 0)
   std::uint32_t blade_count = 0;       // main rotor
   std::uint32_t tail_blade_count = 0;
   double rotor_radius_m = 0.0;
@@ -57,6 +58,7 @@ struct VisualSceneAircraft {
   std::array<double, 3> pilot_eye_body_m{};  // the pilot's design eye point
   std::array<double, 3> nose_gear_body_m{};  // wheel contact points: the fuselage is drawn over them
   std::array<double, 3> main_gear_body_m{};  // one main wheel (the other mirrored in y)
+  double rotor_omega_nominal_radps = 0.0;    // 100 % rotor speed on the gauges
 };
 
 struct VisualScene {
@@ -69,6 +71,7 @@ struct VisualScene {
   double origin_longitude_rad = 0.0;
   double origin_altitude_m = 0.0;
   double max_torque_fraction = 0.0;   // torque limit shown on the gauges (1 = maximum continuous)
+  double dynamics_dt_s = 0.0;         // the dynamics step: the stick-to-display budget a viewer measures against
   VisualSceneSea sea;
   VisualSceneShip ship;
   VisualSceneAircraft heli;
@@ -84,7 +87,8 @@ inline constexpr std::uint16_t kHsimSceneVersion = 1;
 inline constexpr std::size_t kHsimSceneBytes = 8 + 8 + 4 + 4 + 3 * kSceneNameBytes + 4 * 8 +  // header, ids, names, origin
                                                (4 * 4 + 8 + 7 * 8) +                        // sea (u32 x3 + pad, seed, 7 f64)
                                                (3 * 8 + 3 * 8 + 3 * 8) +                    // ship
-                                               (2 * 4 + 2 * 8 + 3 * 8 + 8 + 4 * 3 * 8);     // aircraft
+                                               (2 * 4 + 2 * 8 + 3 * 8 + 8 + 4 * 3 * 8) +    // aircraft
+                                               2 * 8;                                       // version 1's last two
 
 std::size_t encode_hsim_scene(const VisualScene& s, std::span<std::byte, kHsimSceneBytes> out) noexcept;
 
