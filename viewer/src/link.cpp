@@ -79,9 +79,10 @@ void Link::accept(const std::byte* data, std::size_t size, std::int64_t rx_ns) n
   hal::VisualScene s;
   switch (classify(data, size, f, s)) {
     case Datagram::kFrame:
-      // A frame older than the one shown (UDP may reorder) is not drawn;
-      // a frame of a new run (the sequence restarts) is.
-      if (counters_.frames > 0 && f.seq <= frame_.seq && f.seq + 1000 > frame_.seq) {
+      // A frame older than the one shown, while frames come (UDP may
+      // reorder), is not drawn; after a silence it is: a new run's sequence
+      // starts again from 1.
+      if (counters_.frames > 0 && f.seq <= frame_.seq && rx_ns - frame_rx_ns_ <= kLostAfterNs) {
         ++counters_.stale;
         return;
       }
