@@ -3,9 +3,9 @@
 # the waves drawn are the ship's own). Two libraries: the core (datagrams,
 # views, sea, meshes, cockpit figures: no window, tested directly) and the
 # window (SDL2, OpenGL 3.3 through libepoxy, Dear ImGui, OpenXR).
-pkg_check_modules(SDL2 REQUIRED IMPORTED_TARGET sdl2)
-pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
-pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+pkg_check_modules(SDL2 REQUIRED IMPORTED_TARGET GLOBAL sdl2)
+pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET GLOBAL epoxy)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET GLOBAL imgui)
 pkg_check_modules(OPENXR REQUIRED IMPORTED_TARGET openxr)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 

@@ -4,3 +4,16 @@
 hsim_test(test_viewer_core LABEL unit
   SOURCES test_viewer_core.cpp
   LIBS hsim_viewer_core)
+add_executable(test_viewer_render test_viewer_render.cpp)
+target_link_libraries(test_viewer_render PRIVATE hsim_viewer PkgConfig::SDL2 PkgConfig::EPOXY PkgConfig::IMGUI ${CMAKE_DL_LIBS}
+                      GTest::gtest GTest::gtest_main)
+hsim_defaults(test_viewer_render)
+find_program(HSIM_XVFB_RUN xvfb-run)
+if(HSIM_XVFB_RUN)
+  add_test(NAME viewer.draws_under_xvfb
+           COMMAND ${HSIM_XVFB_RUN} -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:test_viewer_render>)
+  set_tests_properties(viewer.draws_under_xvfb PROPERTIES LABELS integration TIMEOUT 300
+                       ENVIRONMENT "LIBGL_ALWAYS_SOFTWARE=1")
+else()
+  message(STATUS "tests/viewer: no xvfb-run, the drawing tests are not registered")
+endif()

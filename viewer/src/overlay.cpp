@@ -65,7 +65,8 @@ Dial dial_face(ImDrawList* dl, const Rect& r, float lo, float hi, float a0, floa
     dl->AddLine(d.at(a, d.r * (big ? 0.80f : 0.88f)), d.at(a, d.r * 0.97f), kWhite, big ? 2.0f : 1.0f);
   }
   if (label_every > 0) {
-    for (float x = lo; x <= hi + 1e-3f; x += label_every) {
+    const bool full_turn = std::abs(a1 - a0) >= 359.0f;
+    for (float x = lo; x <= hi + 1e-3f - (full_turn ? label_every : 0.0f); x += label_every) {
       text_centered(dl, fo.small, d.r * 0.2f, d.at(d.angle(x), d.r * 0.64f), kWhite, fmt::format("{:.0f}", x * label_scale));
     }
   }
@@ -189,25 +190,28 @@ void draw_panel(ImDrawList* dl, const FlightData& d, const PanelLayout& l, const
     const Dial a = dial_face(dl, l.airspeed, 0, 200, 20, 340, 20, 10, 40, 1, fo, "KNOTS");
     needle(dl, a, a.angle(static_cast<float>(d.airspeed_kt)), 0.9f, kWhite, 3.0f);
   }
-  // Attitude: the horizon turns with the roll and moves with the pitch (3 px per deg of radius/60).
+  // Attitude: as the view outside, the horizon's right end rises in a right
+  // bank and the horizon drops below the aircraft symbol when the nose is up
+  // (45 deg of pitch to the dial's radius).
   {
     const Rect& r = l.attitude;
     const ImVec2 c = v(r.x + r.w / 2, r.y + r.h / 2);
     const float rad = std::min(r.w, r.h) * 0.46f;
     const float phi = static_cast<float>(d.roll_deg) * kRadPerDeg;
-    const float pitch_px = static_cast<float>(d.pitch_deg) * rad / 45.0f;
+    const float px_per_deg = rad / 45.0f;
+    const float pitch_px = static_cast<float>(d.pitch_deg) * px_per_deg;
     dl->AddCircleFilled(c, rad, kSky, 72);
-    // Ground below the horizon line: its normal points down the screen, turned by the roll.
-    const ImVec2 n = v(-std::sin(phi), std::cos(phi));
-    const auto ground = clip_circle(c, rad, n, -pitch_px);
+    // n: the screen direction from the horizon toward the ground; along: the horizon, left to right.
+    const ImVec2 n = v(std::sin(phi), std::cos(phi));
+    const ImVec2 along = v(std::cos(phi), -std::sin(phi));
+    const auto ground = clip_circle(c, rad, n, pitch_px);
     if (ground.size() >= 3) dl->AddConvexPolyFilled(ground.data(), static_cast<int>(ground.size()), kGround);
-    // Horizon line and pitch ladder (every 10 deg).
-    const ImVec2 along = v(std::cos(phi), std::sin(phi));
+    // Horizon line and pitch ladder every 10 deg (above the horizon: toward -n).
     for (int p = -30; p <= 30; p += 10) {
-      const float off = -pitch_px + static_cast<float>(p) * rad / 45.0f;  // distance along n from the centre
-      const float half = p == 0 ? rad : rad * 0.25f;
-      const ImVec2 m = v(c.x - n.x * off, c.y - n.y * off);
+      const float off = pitch_px - static_cast<float>(p) * px_per_deg;
       if (std::abs(off) > rad * 0.9f) continue;
+      const float half = p == 0 ? rad : rad * 0.25f;
+      const ImVec2 m = v(c.x + n.x * off, c.y + n.y * off);
       dl->AddLine(v(m.x - along.x * half, m.y - along.y * half), v(m.x + along.x * half, m.y + along.y * half), kWhite,
                   p == 0 ? 2.0f : 1.0f);
     }

@@ -97,7 +97,10 @@ void main() {
   vec3 n = normalize(v_nrm);
   vec3 view = normalize(v_rel);
   float cosv = clamp(-dot(view, n), 0.0, 1.0);
-  float fresnel = 0.02 + 0.98 * pow(1.0 - cosv, 5.0);
+  // Schlick's Fresnel, capped: the wave slopes a pixel averages turn part of
+  // the reflected rays up to the bluer sky, so the far sea stays darker than
+  // the sky just above it (the horizon line a pilot sees).
+  float fresnel = min(0.02 + 0.98 * pow(1.0 - cosv, 5.0), 0.6);
   vec3 c = mix(u_sea * (0.6 + 0.4 * max(dot(-n, -u_sun), 0.0)), u_sky, fresnel);
   o_col = vec4(fogged(c, length(v_rel)), 1.0);
 }
@@ -355,7 +358,8 @@ void Renderer::draw(const hal::VisualFrame& f, const Camera& cam, const Mat4f& p
   }
   glUniform3fv(g.s_sun, 1, sun.data());
   glUniform3fv(g.s_sea, 1, kSea);
-  glUniform3fv(g.s_sky, 1, kHaze);
+  const float reflected[3] = {0.5f * (kHaze[0] + kZenith[0]), 0.5f * (kHaze[1] + kZenith[1]), 0.5f * (kHaze[2] + kZenith[2])};
+  glUniform3fv(g.s_sky, 1, reflected);
   glUniform3fv(g.s_haze, 1, kHaze);
   glUniform1f(g.s_vis, vis);
   glBindVertexArray(g.sea_vao);
