@@ -11,9 +11,18 @@ hsim_defaults(test_viewer_render)
 find_program(HSIM_XVFB_RUN xvfb-run)
 if(HSIM_XVFB_RUN)
   add_test(NAME viewer.draws_under_xvfb
-           COMMAND ${HSIM_XVFB_RUN} -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:test_viewer_render>)
+           COMMAND ${HSIM_XVFB_RUN} -a -n 90 -s "-screen 0 1280x1024x24" $<TARGET_FILE:test_viewer_render>)
   set_tests_properties(viewer.draws_under_xvfb PROPERTIES LABELS integration TIMEOUT 300
                        ENVIRONMENT "LIBGL_ALWAYS_SOFTWARE=1")
 else()
   message(STATUS "tests/viewer: no xvfb-run, the drawing tests are not registered")
+endif()
+# hsim view as started by a pilot: the waiting banner, a real run's stream
+# replayed for 30 s of simulated time with bad datagrams mixed in, LINK LOST
+# (check_view.py; its long variant: check_view.py HSIM 600).
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+if(HSIM_XVFB_RUN)
+  add_test(NAME viewer.view_waits_replays_and_loses_the_link
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_view.py $<TARGET_FILE:hsim> 30)
+  set_tests_properties(viewer.view_waits_replays_and_loses_the_link PROPERTIES LABELS integration TIMEOUT 600)
 endif()
