@@ -67,9 +67,12 @@ void add_view(CLI::App& app) {
   cmd->add_flag("--no-hud", o->no_hud, "no HUD (key H)");
   cmd->add_flag("--no-panel", o->no_panel, "no instrument panel (key P)");
   cmd->add_option("--duration-s", o->v.duration_s, "exit after this long (0: when the window closes)")->capture_default_str();
+  cmd->add_option("--exit-after-silence-s", o->v.exit_after_silence_s,
+                  "exit this long after the stream stops (0: never; for scripts and tools/latency)");
   cmd->add_option("--screenshot", o->v.screenshot, "write the last frame drawn as a PNG at exit");
   cmd->add_option("--report", o->v.report, "write the latency report (JSON) at exit");
   cmd->add_flag("--json", o->v.json, "print the latency report (JSON) at exit");
+  cmd->add_option("--frame-log", o->v.frame_log, "CSV of every hsim frame shown: its timestamps and the swap's (tools/latency)");
   cmd->add_flag("--quiet", o->v.quiet, "no status lines");
   cmd->callback([o] { exit_code() = run(*o); });
 }

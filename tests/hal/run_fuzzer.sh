@@ -28,10 +28,13 @@ case "$name" in
   # What is fuzzed is hsim's reader: every input gives a value or a ConfigError, under ASan.
   toml_*) sources+=("$src/config/src/toml_reader.cpp" "$src/config/src/visual_config.cpp")
           includes+=(-I"$src/config/include" "-DTOML_ASSERT(expr)=((void)0)" -fno-sanitize=unreachable) ;;
+  viewer_*) sources+=("$src/viewer/src/link.cpp" "$src/viewer/src/view.cpp")
+            includes+=(-I"$src/viewer/include" -I/usr/include/eigen3) ;;
 esac
 newest_header=0
 # (this script counts as a header: it holds the flags)
-for f in "$src"/hal/include/hal/*.hpp "$src"/rt/include/rt/*.hpp "$src"/config/include/config/*.hpp "$0"; do
+for f in "$src"/hal/include/hal/*.hpp "$src"/rt/include/rt/*.hpp "$src"/config/include/config/*.hpp \
+         "$src"/viewer/include/viewer/*.hpp "$0"; do
   t=$(stat -c %Y "$f"); ((t > newest_header)) && newest_header=$t
 done
 objdir="$work/obj"
@@ -77,6 +80,9 @@ case "$name" in
                { printf 'HSVD\x01\x00\x08\x02'; head -c 512 /dev/zero; } > "$work/corpus_$name/seed3" ;;
   toml_visual) cp "$src/config/rig/flightgear.toml" "$work/corpus_$name/seed1"
                printf '[place]\nlatitude_deg = 43.95\nutc = 2026-06-21T08:00:00Z\n' > "$work/corpus_$name/seed2" ;;
+  viewer_datagram) { printf 'HSVF\x02\x00\xb0\x02'; head -c 680 /dev/zero; } > "$work/corpus_$name/seed1"
+                   { printf 'HSVD\x01\x00\x08\x02'; head -c 512 /dev/zero; } > "$work/corpus_$name/seed2"
+                   head -c 48 /dev/zero > "$work/corpus_$name/seed3" ;;
   hid_descriptor) printf '\x10\x05\x01\x09\x04\xa1\x01\x09\x30\x15\x00\x26\xff\x03\x75\x10\x95\x01\x81\x02\xc0\xff\x01' > "$work/corpus_$name/seed1" ;;
 esac
 echo "running $name for ${secs} s"

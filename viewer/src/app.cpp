@@ -80,6 +80,7 @@ class HeadTracker {
 struct Chain {
   static constexpr std::size_t kBins = 200'000;  // 1 us bins up to 200 ms
   rt::Histogram<kBins> read_to_send, send_to_receive, receive_to_drawn, drawn_to_swap, read_to_swap, frame_interval;
+  rt::Histogram<kBins> inceptor_to_swap;  // the inceptor sample's kernel receive in hsim -> swap
   std::uint64_t over_dt = 0;
 };
 
@@ -162,10 +163,18 @@ int run_viewer(const ViewerOptions& o) {
     std::vector<std::uint8_t> shot;
     int shot_w = 0, shot_h = 0;
     const std::string where = fmt::format("{}:{}", link.address(), link.port());
+    std::FILE* frame_log = nullptr;
+    if (!o.frame_log.empty()) {
+      frame_log = std::fopen(o.frame_log.c_str(), "w");
+      if (frame_log == nullptr) throw LinkError("hsim view: cannot write the frame log " + o.frame_log);
+      std::fputs("seq,tick,inceptor_seq,inceptor_rx_ns,dynamics_read_ns,visual_send_ns,viewer_rx_ns,drawn_ns,swap_ns\n", frame_log);
+    }
     if (!o.quiet) std::cerr << fmt::format("hsim view: listening on {} ({}, {}); keys 1 cockpit, 2 chase, 3 deck, H HUD, P panel, F full screen, Q quit\n", where, gl_renderer, gl_version);
     for (bool last = false; !last;) {
       const std::int64_t now = rt::monotonic_now();
-      last = g_stop.load() || (o.duration_s > 0.0 && now - t0 >= static_cast<std::int64_t>(o.duration_s * 1e9));
+      last = g_stop.load() || (o.duration_s > 0.0 && now - t0 >= static_cast<std::int64_t>(o.duration_s * 1e9)) ||
+             (o.exit_after_silence_s > 0.0 && link.has_frame() &&
+              now - link.frame_rx_ns() >= static_cast<std::int64_t>(o.exit_after_silence_s * 1e9));
       SDL_Event e;
       while (SDL_PollEvent(&e)) {
         ImGui_ImplSDL2_ProcessEvent(&e);
@@ -278,10 +287,19 @@ int run_viewer(const ViewerOptions& o) {
           const double dt = link.scene().dynamics_dt_s;
           if (dt > 0.0 && static_cast<double>(t_swap - ts.dynamics_read_ns) > dt * 1e9) ++chain.over_dt;
         }
+        if (ts.inceptor_rx_ns != 0) chain.inceptor_to_swap.add(t_swap - ts.inceptor_rx_ns);
         chain.receive_to_drawn.add(t_drawn - link.frame_rx_ns());
         chain.drawn_to_swap.add(t_swap - t_drawn);
+        if (frame_log != nullptr) {
+          std::fprintf(frame_log, "%llu,%llu,%llu,%lld,%lld,%lld,%lld,%lld,%lld\n", static_cast<unsigned long long>(f.seq),
+                       static_cast<unsigned long long>(f.tick), static_cast<unsigned long long>(f.inceptor_seq),
+                       static_cast<long long>(ts.inceptor_rx_ns), static_cast<long long>(ts.dynamics_read_ns),
+                       static_cast<long long>(ts.visual_send_ns), static_cast<long long>(link.frame_rx_ns()),
+                       static_cast<long long>(t_drawn), static_cast<long long>(t_swap));
+        }
       }
     }
+    if (frame_log != nullptr) std::fclose(frame_log);
     if (!o.screenshot.empty()) {
       if (shot.empty() || !write_png(o.screenshot.c_str(), shot_w, shot_h, shot)) {
         std::cerr << "hsim view: could not write the screenshot " << o.screenshot << "\n";
@@ -301,6 +319,7 @@ int run_viewer(const ViewerOptions& o) {
                      {"receive_to_drawn", stats(chain.receive_to_drawn)},
                      {"drawn_to_swap", stats(chain.drawn_to_swap)},
                      {"dynamics_read_to_swap", stats(chain.read_to_swap)},
+                     {"inceptor_receive_to_swap", stats(chain.inceptor_to_swap)},
                      {"over_one_dt", chain.over_dt},
                      {"dt_s", link.scene().dynamics_dt_s}}},
         {"scene", link.has_scene() ? nlohmann::json{{"run_id", link.scene().run_id},

@@ -8,6 +8,7 @@
 #include <array>
 #include <cerrno>
 #include <cstring>
+#include <ctime>
 #include <span>
 
 #include <fmt/format.h>
@@ -59,6 +60,8 @@ Link::Link(const std::string& host, std::uint16_t port) : address_(host), port_(
   if (fd_ < 0) throw LinkError(fmt::format("hsim view: socket: {}", std::strerror(errno)));
   const int buf = 1 << 20;
   ::setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &buf, sizeof buf);
+  const int on = 1;
+  ::setsockopt(fd_, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on);  // the kernel's receive time
   if (::bind(fd_, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0) {
     const int e = errno;
     ::close(fd_);
@@ -104,16 +107,38 @@ void Link::accept(const std::byte* data, std::size_t size, std::int64_t rx_ns) n
 
 int Link::poll(std::int64_t /*now_ns*/) noexcept {
   alignas(8) std::array<std::byte, 2048> buf;
+  alignas(cmsghdr) std::array<char, CMSG_SPACE(sizeof(timespec))> control;
   const std::uint64_t before = counters_.frames;
+  // The kernel's receive time is on CLOCK_REALTIME: moved to CLOCK_MONOTONIC
+  // by the offset between the two clocks read now (the offset drifts by
+  // microseconds per second at most under NTP slewing).
+  timespec rt_now{}, mono_now{};
+  ::clock_gettime(CLOCK_REALTIME, &rt_now);
+  ::clock_gettime(CLOCK_MONOTONIC, &mono_now);
+  const std::int64_t realtime_to_mono = (mono_now.tv_sec - rt_now.tv_sec) * 1'000'000'000LL + (mono_now.tv_nsec - rt_now.tv_nsec);
   for (int i = 0; i < 4096; ++i) {
-    const ssize_t n = ::recv(fd_, buf.data(), buf.size(), MSG_DONTWAIT | MSG_TRUNC);
+    iovec iov{buf.data(), buf.size()};
+    msghdr m{};
+    m.msg_iov = &iov;
+    m.msg_iovlen = 1;
+    m.msg_control = control.data();
+    m.msg_controllen = control.size();
+    const ssize_t n = ::recvmsg(fd_, &m, MSG_DONTWAIT | MSG_TRUNC);
     if (n < 0) break;
     // MSG_TRUNC gives a longer datagram's real size: longer than any of ours.
     if (static_cast<std::size_t>(n) > buf.size()) {
       ++counters_.bad_length;
       continue;
     }
-    accept(buf.data(), static_cast<std::size_t>(n), rt::monotonic_now());
+    std::int64_t rx = rt::monotonic_now();
+    for (cmsghdr* c = CMSG_FIRSTHDR(&m); c != nullptr; c = CMSG_NXTHDR(&m, c)) {
+      if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMPNS) {
+        timespec ts{};
+        std::memcpy(&ts, CMSG_DATA(c), sizeof ts);
+        rx = ts.tv_sec * 1'000'000'000LL + ts.tv_nsec + realtime_to_mono;
+      }
+    }
+    accept(buf.data(), static_cast<std::size_t>(n), rx);
   }
   return static_cast<int>(counters_.frames - before);
 }

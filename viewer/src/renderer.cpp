@@ -257,12 +257,12 @@ Renderer::Renderer() : gpu_(std::make_unique<Gpu>()) {
   g.k_vis = loc(g.sky, "u_visibility");
   glGenVertexArrays(1, &g.sky_vao);
   // The sea: a polar grid about the eye, rings 0.5 m apart under it growing
-  // 6 % per ring out to 16 km, 160 segments: fine where the waves are seen.
+  // 8 % per ring out to 16 km, 128 segments: fine where the waves are seen.
   std::vector<float> grid;
   std::vector<unsigned> idx;
-  constexpr int kSegments = 160;
+  constexpr int kSegments = 128;
   std::vector<double> rings{0.0};
-  for (double r = 0.5, step = 0.5; r < 16000.0; r += step, step *= 1.06) rings.push_back(r);
+  for (double r = 0.5, step = 0.5; r < 16000.0; r += step, step *= 1.08) rings.push_back(r);
   for (double r : rings) {
     for (int s = 0; s < kSegments; ++s) {
       const double a = 2.0 * std::numbers::pi * s / kSegments;

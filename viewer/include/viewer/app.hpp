@@ -23,8 +23,10 @@ struct ViewerOptions {
   double visibility_m = 20000.0;
   int sea_components = 256;
   double duration_s = 0.0;          // 0: until the window is closed
+  double exit_after_silence_s = 0.0;  // > 0: exit this long after the stream stops (tools, scripts)
   std::string screenshot;           // a PNG of the last frame drawn, written at exit
   std::string report;               // the latency report (JSON) written at exit
+  std::string frame_log;            // CSV, one line per hsim frame shown: seq, its timestamps and the swap's
   bool json = false;                // the report on stdout at exit
   bool quiet = false;
 };

@@ -47,9 +47,9 @@ class Link {
   Link(const Link&) = delete;
   Link& operator=(const Link&) = delete;
 
-  // Reads every datagram waiting; returns the number of new frames. `now_ns`
-  // is CLOCK_MONOTONIC; the newest frame's receive time is stamped with the
-  // clock as the datagram is read.
+  // Reads every datagram waiting; returns the number of new frames. Each
+  // frame's receive time is the kernel's (SO_TIMESTAMPNS), on CLOCK_MONOTONIC:
+  // when it arrived, not when the drawing loop came to read it.
   int poll(std::int64_t now_ns) noexcept;
   // Feeds one datagram as if received at `rx_ns` (tests, replays).
   void accept(const std::byte* data, std::size_t size, std::int64_t rx_ns) noexcept;
