@@ -20,6 +20,7 @@
 #include "viewer/flight_data.hpp"
 #include "viewer/overlay.hpp"
 #include "viewer/renderer.hpp"
+#include "viewer/xr.hpp"
 
 namespace {
 
@@ -324,6 +325,44 @@ TEST_F(ViewerRender, TheHudsNumbersAreDrawnWhereTheLayoutPutsThem) {
   EXPECT_GT(green, 60) << "no HUD green in the airspeed box";
   EXPECT_GT(changed_inside, 20) << "45 and 118 kt look the same";
   EXPECT_EQ(changed_outside, 0) << "the airspeed changed pixels outside its box";
+}
+
+TEST(ViewerXr, WithoutARuntimeTheProbeSaysSoInOneLine) {
+  ::setenv("XR_RUNTIME_JSON", "/nonexistent/openxr_runtime.json", 1);
+  const XrProbe p = probe_openxr();
+  EXPECT_FALSE(p.available);
+  EXPECT_NE(p.reason.find("OpenXR"), std::string::npos) << p.reason;
+  EXPECT_EQ(p.reason.find('\n'), std::string::npos);
+}
+
+TEST(ViewerXr, EyePosesAndAsymmetricFrustaFollowOpenXrsAxes) {
+  Camera head;
+  head.eye_ned = {10.0, 20.0, -30.0};
+  head.q_world_cam = Quat(Eigen::AngleAxisd(90.0 * kDeg, Vec3::UnitZ()));  // looking east
+  // The left eye 32 mm to the left (OpenXR x right): north of a head looking east.
+  Camera left = xr_eye_camera(head, {-0.032, 0.0, 0.0}, {1.0, 0.0, 0.0, 0.0});
+  EXPECT_NEAR((left.eye_ned - Vec3(10.032, 20.0, -30.0)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((left.q_world_cam * Vec3::UnitX() - Vec3::UnitY()).norm(), 0.0, 1e-12);
+  // Turning 10 deg about OpenXR's up (+y) turns the view to the left: from east toward north.
+  const Quat turn(Eigen::AngleAxisd(10.0 * kDeg, Vec3::UnitY()));
+  const Camera c = xr_eye_camera(head, {0.0, 0.1, 0.0}, {turn.w(), turn.x(), turn.y(), turn.z()});
+  const Vec3 fwd = c.q_world_cam * Vec3::UnitX();
+  EXPECT_NEAR(std::atan2(fwd.y(), fwd.x()) / kDeg, 80.0, 1e-9);
+  EXPECT_NEAR(c.eye_ned.z(), -30.1, 1e-12);  // 10 cm up
+  // A symmetric XrFovf is the symmetric perspective.
+  const double h = 45.0 * kDeg, v = 40.0 * kDeg;
+  const Mat4f a = perspective_fov(-h, h, v, -v, 0.3, 1000.0);
+  const Mat4f b = perspective(2 * v, std::tan(h) / std::tan(v), 0.3, 1000.0);
+  EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-5f);
+  // An asymmetric one puts the straight-ahead direction off centre, toward the narrow side.
+  const Mat4f asym = perspective_fov(-50.0 * kDeg, 40.0 * kDeg, 45.0 * kDeg, -45.0 * kDeg, 0.3, 1000.0);
+  Camera ahead;
+  double px = 0, py = 0;
+  ASSERT_TRUE(project(asym, ahead, Vec3(100.0, 0.0, 0.0), 1000, 1000, px, py));
+  const double t50 = std::tan(50.0 * kDeg), t40 = std::tan(40.0 * kDeg);
+  EXPECT_NEAR(px, ((t50 - t40) / (t50 + t40) * 0.5 + 0.5) * 1000.0, 1e-3);
+  EXPECT_GT(px, 500.0);
+  EXPECT_NEAR(py, 500.0, 1e-6);
 }
 
 }  // namespace

@@ -169,6 +169,10 @@ int run_viewer(const ViewerOptions& o) {
       if (frame_log == nullptr) throw LinkError("hsim view: cannot write the frame log " + o.frame_log);
       std::fputs("seq,tick,inceptor_seq,inceptor_rx_ns,dynamics_read_ns,visual_send_ns,viewer_rx_ns,drawn_ns,swap_ns\n", frame_log);
     }
+    const std::string driver = SDL_GetCurrentVideoDriver() != nullptr ? SDL_GetCurrentVideoDriver() : "?";
+    if (driver == "offscreen" || driver == "dummy") {
+      std::cerr << fmt::format("hsim view: no display (SDL video driver \"{}\"): drawing offscreen, nothing is shown; set DISPLAY\n", driver);
+    }
     if (!o.quiet) std::cerr << fmt::format("hsim view: listening on {} ({}, {}); keys 1 cockpit, 2 chase, 3 deck, H HUD, P panel, F full screen, Q quit\n", where, gl_renderer, gl_version);
     for (bool last = false; !last;) {
       const std::int64_t now = rt::monotonic_now();

@@ -2,6 +2,7 @@
 
 #include <openxr/openxr.h>
 
+#include <cstdlib>
 #include <cstring>
 
 #include <fmt/format.h>
@@ -24,6 +25,8 @@ std::string result_name(XrInstance inst, XrResult r) {
 
 XrProbe probe_openxr() {
   XrProbe p;
+  // The loader prints its own errors to stderr; the probe's one line says it.
+  ::setenv("XR_LOADER_DEBUG", "none", 0);
   XrInstanceCreateInfo ci{};
   ci.type = XR_TYPE_INSTANCE_CREATE_INFO;
   std::strncpy(ci.applicationInfo.applicationName, "hsim view", XR_MAX_APPLICATION_NAME_SIZE - 1);
