@@ -12,8 +12,11 @@ find_program(HSIM_XVFB_RUN xvfb-run)
 if(HSIM_XVFB_RUN)
   add_test(NAME viewer.draws_under_xvfb
            COMMAND ${HSIM_XVFB_RUN} -a -n 90 -s "-screen 0 1280x1024x24" $<TARGET_FILE:test_viewer_render>)
+  # Under the sanitizers: Mesa's llvmpipe keeps its JIT and driver state to the process's end,
+  # which LeakSanitizer reports as leaks in libLLVM and libgallium, not in hsim: leaks are not
+  # checked here (the viewer's own code is, in test_viewer_core and the fuzzer).
   set_tests_properties(viewer.draws_under_xvfb PROPERTIES LABELS integration TIMEOUT 300
-                       ENVIRONMENT "LIBGL_ALWAYS_SOFTWARE=1")
+                       ENVIRONMENT "LIBGL_ALWAYS_SOFTWARE=1;ASAN_OPTIONS=detect_leaks=0")
 else()
   message(STATUS "tests/viewer: no xvfb-run, the drawing tests are not registered")
 endif()
@@ -24,5 +27,6 @@ find_package(Python3 COMPONENTS Interpreter REQUIRED)
 if(HSIM_XVFB_RUN)
   add_test(NAME viewer.view_waits_replays_and_loses_the_link
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_view.py $<TARGET_FILE:hsim> 30)
-  set_tests_properties(viewer.view_waits_replays_and_loses_the_link PROPERTIES LABELS integration TIMEOUT 600)
+  set_tests_properties(viewer.view_waits_replays_and_loses_the_link PROPERTIES LABELS integration TIMEOUT 600
+                       ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endif()
