@@ -6,8 +6,9 @@
 pkg_check_modules(SDL2 REQUIRED IMPORTED_TARGET GLOBAL sdl2)
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET GLOBAL epoxy)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET GLOBAL imgui)
-pkg_check_modules(OPENXR REQUIRED IMPORTED_TARGET openxr)
-pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+pkg_check_modules(OPENXR REQUIRED IMPORTED_TARGET GLOBAL openxr)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET GLOBAL stb)
+pkg_check_modules(X11 REQUIRED IMPORTED_TARGET GLOBAL x11)  # the OpenXR session's GLX binding
 
 add_library(hsim_viewer_core src/link.cpp src/view.cpp src/sea_surface.cpp src/meshes.cpp src/flight_data.cpp)
 target_include_directories(hsim_viewer_core PUBLIC include)
@@ -16,6 +17,6 @@ hsim_defaults(hsim_viewer_core)
 
 add_library(hsim_viewer src/renderer.cpp src/overlay.cpp src/app.cpp src/xr.cpp)
 target_link_libraries(hsim_viewer PUBLIC hsim_viewer_core
-                      PRIVATE PkgConfig::SDL2 PkgConfig::EPOXY PkgConfig::IMGUI PkgConfig::OPENXR PkgConfig::STB
+                      PRIVATE PkgConfig::SDL2 PkgConfig::EPOXY PkgConfig::IMGUI PkgConfig::OPENXR PkgConfig::STB PkgConfig::X11
                               fmt::fmt nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 hsim_defaults(hsim_viewer)

@@ -30,3 +30,16 @@ if(HSIM_XVFB_RUN)
   set_tests_properties(viewer.view_waits_replays_and_loses_the_link PROPERTIES LABELS integration TIMEOUT 600
                        ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endif()
+# The OpenXR path through Debian's real loader against a test runtime (Debian 12 has none).
+add_library(hsim_xr_test_runtime SHARED xr_test_runtime.cpp)
+target_link_libraries(hsim_xr_test_runtime PRIVATE PkgConfig::EPOXY PkgConfig::OPENXR PkgConfig::STB PkgConfig::X11)
+hsim_defaults(hsim_xr_test_runtime)
+file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/xr_test_runtime.json
+     CONTENT "{\"file_format_version\": \"1.0.0\", \"runtime\": {\"name\": \"hsim test runtime\", \"library_path\": \"$<TARGET_FILE:hsim_xr_test_runtime>\"}}\n")
+if(HSIM_XVFB_RUN)
+  add_test(NAME viewer.xr_stereo_through_the_openxr_loader
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_view_xr.py $<TARGET_FILE:hsim>
+                   ${CMAKE_CURRENT_BINARY_DIR}/xr_test_runtime.json)
+  set_tests_properties(viewer.xr_stereo_through_the_openxr_loader PROPERTIES LABELS integration TIMEOUT 300
+                       ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+endif()

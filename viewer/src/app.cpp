@@ -105,12 +105,6 @@ int run_viewer(const ViewerOptions& o) {
   Link link(o.listen_host, o.listen_port);
   HeadTracker tracker(o.head_tracker_port);
   std::string xr_note;
-  if (o.xr) {
-    const XrProbe p = probe_openxr();
-    xr_note = p.available ? fmt::format("OpenXR runtime {} with a headset: its stereo swapchains are not driven by this build, showing the desktop window", p.runtime)
-                          : fmt::format("{}: showing the desktop window", p.reason);
-    std::cerr << "hsim view --xr: " << xr_note << "\n";
-  }
   if (SDL_Init(SDL_INIT_VIDEO) != 0) {
     std::cerr << fmt::format("hsim view: no display ({}); set DISPLAY, or run under xvfb-run\n", SDL_GetError());
     return 2;
@@ -146,6 +140,14 @@ int run_viewer(const ViewerOptions& o) {
   ImGui_ImplSDL2_InitForOpenGL(win, ctx);
   ImGui_ImplOpenGL3_Init("#version 330");
   int status = 0;
+  std::unique_ptr<XrStereo> xr;
+  if (o.xr) {
+    std::string why;
+    xr = XrStereo::open(win, why);
+    xr_note = xr ? fmt::format("stereo on the headset of OpenXR runtime {}; the window mirrors the cockpit view", xr->runtime())
+                 : fmt::format("{}: showing the desktop window", why);
+    std::cerr << "hsim view --xr: " << xr_note << "\n";
+  }
   {
     auto renderer = std::make_unique<Renderer>();
     const auto chain_storage = std::make_unique<Chain>();  // 9.6 MB of histograms: not on the stack
@@ -216,6 +218,7 @@ int run_viewer(const ViewerOptions& o) {
           input.chase_distance_m = std::clamp(input.chase_distance_m * (e.wheel.y > 0 ? 0.9 : 1.1), 12.0, 400.0);
         }
       }
+      if (xr && !xr->poll()) last = true;
       link.poll(now);
       input.head = mouse_head;
       if (tracker.active()) tracker.poll(input.head);
@@ -223,6 +226,34 @@ int run_viewer(const ViewerOptions& o) {
         scenes_seen = link.scene_changes();
         renderer->set_scene(link.scene(), static_cast<std::size_t>(std::max(0, o.sea_components)));
         if (!o.quiet) scene_line(link.scene(), renderer->sea());
+      }
+      // The headset: each eye from the design eye point moved by the headset's
+      // pose, the HUD head-locked (drawn at the same place in both eyes: at
+      // infinity, as a collimated HUD).
+      if (xr && xr->running() && link.has_frame()) {
+        ViewInput seat;
+        seat.mode = ViewMode::kCockpit;
+        const hal::VisualFrame& fx = link.frame();
+        const FlightData fd = flight_data(fx, link.scene());
+        DrawOptions d;
+        d.visibility_m = o.visibility_m;
+        d.draw_body = false;
+        xr->frame(view_camera(fx, link.scene(), seat), d.near_m, d.far_m,
+                  [&](int, const Camera& cam, const Mat4f& proj, int ew, int eh) {
+                    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+                    renderer->draw(fx, cam, proj, d);
+                    if (!hud) return;
+                    ImGuiIO& eio = ImGui::GetIO();
+                    eio.DisplaySize = ImVec2(static_cast<float>(ew), static_cast<float>(eh));
+                    eio.DisplayFramebufferScale = ImVec2(1.0f, 1.0f);
+                    ImGui_ImplOpenGL3_NewFrame();
+                    ImGui::NewFrame();
+                    const float m = 0.2f;  // the HUD in the middle of the eye's field, where it is sharp
+                    draw_hud(ImGui::GetForegroundDrawList(), fd,
+                             hud_layout(Rect{static_cast<float>(ew) * m, static_cast<float>(eh) * m, static_cast<float>(ew) * (1 - 2 * m), static_cast<float>(eh) * (1 - 2 * m)}), fonts);
+                    ImGui::Render();
+                    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+                  });
       }
       int w = 0, h = 0;
       SDL_GL_GetDrawableSize(win, &w, &h);
@@ -334,7 +365,9 @@ int run_viewer(const ViewerOptions& o) {
                                    : nlohmann::json(nullptr)},
         {"head_tracker", tracker.active() ? nlohmann::json{{"poses", tracker.poses()}, {"rejected", tracker.rejected()}}
                                           : nlohmann::json(nullptr)},
-        {"xr", o.xr ? nlohmann::json(xr_note) : nlohmann::json(nullptr)}};
+        {"xr", o.xr ? nlohmann::json{{"note", xr_note}, {"stereo", xr != nullptr},
+                                     {"frames_submitted", xr ? xr->frames_submitted() : 0}}
+                    : nlohmann::json(nullptr)}};
     if (o.json) std::cout << r.dump(2) << "\n";
     if (!o.report.empty()) {
       std::ofstream out(o.report);
@@ -350,6 +383,7 @@ int run_viewer(const ViewerOptions& o) {
                                chain.read_to_swap.percentile_us(0.99), chain.over_dt);
     }
   }
+  xr.reset();
   ImGui_ImplOpenGL3_Shutdown();
   ImGui_ImplSDL2_Shutdown();
   ImGui::DestroyContext();
