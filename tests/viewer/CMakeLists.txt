@@ -26,7 +26,8 @@ endif()
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
 if(HSIM_XVFB_RUN)
   add_test(NAME viewer.view_waits_replays_and_loses_the_link
-           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_view.py $<TARGET_FILE:hsim> 30)
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_view.py $<TARGET_FILE:hsim>
+                   $<IF:$<BOOL:${HSIM_SANITIZE}>,10,30>)  # the sanitized tree: the same path, 10 s of it
   set_tests_properties(viewer.view_waits_replays_and_loses_the_link PROPERTIES LABELS integration TIMEOUT 600
                        ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endif()

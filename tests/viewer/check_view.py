@@ -17,7 +17,7 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from pngread import png_rgb  # noqa: E402
+from viewer_check import fail, free_port, png_rgb  # noqa: E402
 
 HSIM = sys.argv[1]
 REPLAY_S = float(sys.argv[2]) if len(sys.argv) > 2 else 30.0
@@ -25,17 +25,6 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 W, H = 800, 450
 
 
-def fail(msg):
-    print("FAIL: " + msg)
-    sys.exit(1)
-
-
-def free_port():
-    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-    s.bind(("127.0.0.1", 0))
-    p = s.getsockname()[1]
-    s.close()
-    return p
 
 
 def banner_pixels(path):

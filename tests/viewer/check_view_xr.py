@@ -4,7 +4,9 @@
 session comes up on the window's GLX context, both eyes are drawn into the
 runtime's swapchains and submitted as one projection layer, the head's roll
 tilts the horizon in each eye (fog off: a crisp horizon), the HUD is head-locked (in both eyes, at the
-same place), and the viewer ends when the runtime ends the session.
+same place), and the viewer ends when the runtime ends the session. Then
+the desktop window with a head tracker on opentrack's protocol: the
+horizon follows the head's roll.
 
   check_view_xr.py HSIM RUNTIME_JSON
 """
@@ -19,7 +21,7 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from pngread import png_rgb  # noqa: E402
+from viewer_check import fail, free_port, png_rgb  # noqa: E402
 
 HSIM, MANIFEST = sys.argv[1], sys.argv[2]
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -27,17 +29,6 @@ HEAD_ROLL_DEG = 20.0
 FRAMES = 20
 
 
-def fail(msg):
-    print("FAIL: " + msg)
-    sys.exit(1)
-
-
-def free_port():
-    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-    s.bind(("127.0.0.1", 0))
-    p = s.getsockname()[1]
-    s.close()
-    return p
 
 
 def horizon_angle_deg(rows, w, h):
@@ -144,4 +135,32 @@ with tempfile.TemporaryDirectory() as tmp:
     common = len(hud["left"] & hud["right"])
     if min(len(hud["left"]), len(hud["right"])) < 500 or common < 0.95 * max(len(hud["left"]), len(hud["right"])):
         fail(f"the HUD is not head-locked: left {len(hud['left'])}, right {len(hud['right'])}, common {common}")
+
+    # The desktop window with a head tracker: opentrack's "UDP over network" datagrams
+    # (six little-endian doubles) roll the pilot's head; the horizon follows.
+    port, tracker = free_port(), free_port()
+    shot = os.path.join(tmp, "tracked.png")
+    view = subprocess.Popen(["xvfb-run", "-a", "-n", "160", "-s", "-screen 0 800x600x24", HSIM, "view", "--listen",
+                             f"127.0.0.1:{port}", "--head-tracker", str(tracker), "--size", "800x450", "--no-hud",
+                             "--no-panel", "--visibility-m", "1e7", "--duration-s", "6", "--screenshot", shot,
+                             "--report", report, "--quiet"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            env=dict(os.environ, LIBGL_ALWAYS_SOFTWARE="1"))
+    t0 = time.monotonic()
+    while view.poll() is None and time.monotonic() - t0 < 30:
+        struct.pack_into("<Q", f, 8, seq)
+        seq += 1
+        if seq % 16 == 1:
+            tx.sendto(scene, ("127.0.0.1", port))
+        tx.sendto(bytes(f), ("127.0.0.1", port))
+        tx.sendto(struct.pack("<6d", 0.0, 0.0, 0.0, 0.0, 0.0, -HEAD_ROLL_DEG), ("127.0.0.1", tracker))
+        time.sleep(0.0156)
+    out, err = view.communicate(timeout=30)
+    if view.returncode != 0:
+        fail(f"hsim view --head-tracker: exit {view.returncode}: {err}")
+    r = json.load(open(report))
+    w, h, rows = png_rgb(shot)
+    a = horizon_angle_deg(rows, w, h)
+    print(f"head tracker: {r['head_tracker']}; desktop horizon at {a:+.2f} deg (head roll {-HEAD_ROLL_DEG:+.0f})")
+    if r["head_tracker"]["poses"] < 100 or r["head_tracker"]["rejected"] != 0 or abs(a + HEAD_ROLL_DEG) > 1.0:
+        fail(f"head tracker: {r['head_tracker']}, horizon {a:.2f} deg")
 print("ok")

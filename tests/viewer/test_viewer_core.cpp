@@ -16,6 +16,7 @@
 #include <numbers>
 #include <vector>
 
+#include "aw101_scene.hpp"
 #include "hal/visual_codec.hpp"
 #include "viewer/flight_data.hpp"
 #include "viewer/link.hpp"
@@ -29,26 +30,7 @@ using namespace hsim;
 using namespace hsim::viewer;
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-hal::VisualScene aw101_scene() {
-  hal::VisualScene s;
-  s.run_id = 7;
-  hal::set_scene_name(s.scenario, "test");
-  s.sea = {0, 20, 5, 42, 3.25, 9.7, 3.3, 210.0, 1.0, 0.5, 5.0};
-  s.ship = {135.0, 19.7, 5.0, {-55.0, 0.0, -6.0}, -12.0, 10.0, 8.5};
-  s.heli.blade_count = 5;
-  s.heli.tail_blade_count = 4;
-  s.heli.rotor_radius_m = 9.295;
-  s.heli.hub_body_m = {0.15, 0.0, -2.60};
-  s.heli.tail_rotor_radius_m = 2.005;
-  s.heli.tail_hub_body_m = {-11.30, 0.0, -1.80};
-  s.heli.pilot_eye_body_m = {5.87, 0.65, -0.60};
-  s.heli.nose_gear_body_m = {5.57, 0.0, 1.90};
-  s.heli.main_gear_body_m = {-1.40, 2.25, 1.90};
-  s.heli.rotor_omega_nominal_radps = 21.98;
-  s.max_torque_fraction = 1.0;
-  s.dynamics_dt_s = 0.0026;
-  return s;
-}
+using hsim::test::aw101_scene;
 
 std::vector<std::byte> frame_bytes(std::uint64_t seq) {
   hal::VisualFrame f;

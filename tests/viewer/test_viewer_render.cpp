@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "aw101_scene.hpp"
 #include "viewer/flight_data.hpp"
 #include "viewer/overlay.hpp"
 #include "viewer/renderer.hpp"
@@ -58,21 +59,14 @@ class ViewerRender : public ::testing::Test {
     ASSERT_TRUE(ImGui_ImplOpenGL3_Init("#version 330"));
   }
 
+  // The scene with the scenarios' sea state 5 (2400 components, 256 drawn) or calm.
   static hal::VisualScene scene(bool calm) {
-    hal::VisualScene s;
-    s.run_id = 1;
-    s.sea = calm ? hal::VisualSceneSea{} : hal::VisualSceneSea{0, 100, 24, 1, 3.25, 9.7, 3.3, 210.0, 1.0, 0.5, 5.0};
-    s.ship = {135.0, 19.7, 5.0, {-55.0, 0.0, -6.0}, -12.0, 10.0, 8.5};
-    s.heli.blade_count = 5;
-    s.heli.tail_blade_count = 4;
-    s.heli.rotor_radius_m = 9.295;
-    s.heli.hub_body_m = {0.15, 0.0, -2.60};
-    s.heli.tail_rotor_radius_m = 2.005;
-    s.heli.tail_hub_body_m = {-11.30, 0.0, -1.80};
-    s.heli.pilot_eye_body_m = {5.87, 0.65, -0.60};
-    s.heli.nose_gear_body_m = {5.57, 0.0, 1.90};
-    s.heli.main_gear_body_m = {-1.40, 2.25, 1.90};
-    s.heli.rotor_omega_nominal_radps = 21.98;
+    hal::VisualScene s = test::aw101_scene(calm);
+    if (!calm) {
+      s.sea.n_frequencies = 100;
+      s.sea.n_directions = 24;
+      s.sea.seed = 1;
+    }
     return s;
   }
 

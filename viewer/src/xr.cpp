@@ -21,11 +21,9 @@ std::string result_name(XrInstance inst, XrResult r) {
     default: return fmt::format("XrResult {}", static_cast<int>(r));
   }
 }
-}  // namespace
-
-XrProbe probe_openxr() {
-  XrProbe p;
-  // The loader prints its own errors to stderr; the probe's one line says it.
+// An instance with XR_KHR_opengl_enable, or XR_NULL_HANDLE and why not.
+XrInstance create_instance(std::string& why) {
+  // The loader prints its own errors to stderr; the caller's one line says it.
   ::setenv("XR_LOADER_DEBUG", "none", 0);
   XrInstanceCreateInfo ci{};
   ci.type = XR_TYPE_INSTANCE_CREATE_INFO;
@@ -38,11 +36,19 @@ XrProbe probe_openxr() {
   XrInstance inst = XR_NULL_HANDLE;
   const XrResult r = xrCreateInstance(&ci, &inst);
   if (XR_FAILED(r)) {
-    p.reason = r == XR_ERROR_RUNTIME_UNAVAILABLE || r == XR_ERROR_RUNTIME_FAILURE
-                   ? fmt::format("no OpenXR runtime is installed or active ({})", result_name(inst, r))
-                   : fmt::format("the OpenXR runtime refused an OpenGL instance ({})", result_name(inst, r));
-    return p;
+    why = r == XR_ERROR_RUNTIME_UNAVAILABLE || r == XR_ERROR_RUNTIME_FAILURE
+              ? fmt::format("no OpenXR runtime is installed or active ({})", result_name(XR_NULL_HANDLE, r))
+              : fmt::format("the OpenXR runtime refused an OpenGL instance ({})", result_name(XR_NULL_HANDLE, r));
+    return XR_NULL_HANDLE;
   }
+  return inst;
+}
+}  // namespace
+
+XrProbe probe_openxr() {
+  XrProbe p;
+  const XrInstance inst = create_instance(p.reason);
+  if (inst == XR_NULL_HANDLE) return p;
   XrInstanceProperties props{};
   props.type = XR_TYPE_INSTANCE_PROPERTIES;
   if (XR_SUCCEEDED(xrGetInstanceProperties(inst, &props))) {
@@ -128,22 +134,12 @@ T typed(XrStructureType t) {
 }  // namespace
 
 std::unique_ptr<XrStereo> XrStereo::open(void* sdl_window, std::string& why) {
-  ::setenv("XR_LOADER_DEBUG", "none", 0);
   auto xr = std::unique_ptr<XrStereo>(new XrStereo());
   xr->impl_ = std::make_unique<Impl>();
   Impl& m = *xr->impl_;
-  auto ci = typed<XrInstanceCreateInfo>(XR_TYPE_INSTANCE_CREATE_INFO);
-  std::strncpy(ci.applicationInfo.applicationName, "hsim view", XR_MAX_APPLICATION_NAME_SIZE - 1);
-  std::strncpy(ci.applicationInfo.engineName, "hsim", XR_MAX_ENGINE_NAME_SIZE - 1);
-  ci.applicationInfo.apiVersion = XR_CURRENT_API_VERSION;
-  const char* ext[] = {"XR_KHR_opengl_enable"};
-  ci.enabledExtensionCount = 1;
-  ci.enabledExtensionNames = ext;
-  XrResult r = xrCreateInstance(&ci, &m.instance);
-  if (XR_FAILED(r)) {
-    why = fmt::format("no OpenXR runtime is installed or active ({})", result_name(XR_NULL_HANDLE, r));
-    return nullptr;
-  }
+  m.instance = create_instance(why);
+  if (m.instance == XR_NULL_HANDLE) return nullptr;
+  XrResult r = XR_SUCCESS;
   auto props = typed<XrInstanceProperties>(XR_TYPE_INSTANCE_PROPERTIES);
   if (XR_SUCCEEDED(xrGetInstanceProperties(m.instance, &props))) xr->runtime_ = props.runtimeName;
   auto si = typed<XrSystemGetInfo>(XR_TYPE_SYSTEM_GET_INFO);

@@ -1,6 +1,23 @@
-"""The viewer's own PNGs (8-bit RGBA, as stb_image_write writes them) read with the standard library."""
+"""What the viewer's checks share: failing with a message, a free UDP port on
+loopback, and the viewer's own PNGs (8-bit RGBA, as stb_image_write writes
+them) read with the standard library."""
+import socket
 import struct
+import sys
 import zlib
+
+
+def fail(msg):
+    print("FAIL: " + msg)
+    sys.exit(1)
+
+
+def free_port():
+    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    s.bind(("127.0.0.1", 0))
+    p = s.getsockname()[1]
+    s.close()
+    return p
 
 
 def png_rgb(path):
