@@ -17,6 +17,10 @@ option(HSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer
 option(HSIM_TSAN "Build with ThreadSanitizer" OFF)
 option(HSIM_BUILD_TESTS "Build the test suite" ON)
 option(HSIM_BUILD_BENCH "Build the benchmarks" ON)
+# `hsim view` (viewer/: SDL2, OpenGL, Dear ImGui, OpenXR). The sanitized test tree leaves it out
+# (scripts/dev): its decoders are fuzzed under ASan/UBSan in the main tree, and its drawing is
+# Mesa's code more than hsim's.
+option(HSIM_BUILD_VIEWER "Build hsim view (viewer/)" ON)
 # Fault injection for the soak and the crash tests (tasks/test_faults.hpp):
 # in the test trees only, never in the release build of `scripts/dev run`.
 if(HSIM_BUILD_TESTS)
@@ -44,7 +48,9 @@ add_subdirectory(models)
 add_subdirectory(hal)
 add_subdirectory(config)
 add_subdirectory(tasks)
-add_subdirectory(viewer)
+if(HSIM_BUILD_VIEWER)
+  add_subdirectory(viewer)
+endif()
 add_subdirectory(app)
 add_subdirectory(tools)
 

@@ -2,10 +2,16 @@
 # Every cmd_*.cpp is one subcommand (it registers itself).
 file(GLOB _cmd_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/campaign/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/ios/*.cpp)
+if(NOT HSIM_BUILD_VIEWER)
+  list(REMOVE_ITEM _cmd_sources ${CMAKE_CURRENT_SOURCE_DIR}/cmd_view.cpp)
+endif()
 add_executable(hsim ${_cmd_sources})
 target_include_directories(hsim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(hsim PRIVATE hsim_tasks hsim_hal hsim_config hsim_rt hsim_viewer CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
+target_link_libraries(hsim PRIVATE hsim_tasks hsim_hal hsim_config hsim_rt CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
                                    PkgConfig::HTTPLIB)
+if(TARGET hsim_viewer)
+  target_link_libraries(hsim PRIVATE hsim_viewer)
+endif()
 foreach(_m IN ITEMS heli ship contact afcs pilot motion loading controls hq)
   if(TARGET hsim_models_${_m})
     target_link_libraries(hsim PRIVATE hsim_models_${_m})

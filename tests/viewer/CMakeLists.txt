@@ -1,3 +1,6 @@
+if(NOT TARGET hsim_viewer)  # HSIM_BUILD_VIEWER=OFF
+  return()
+endif()
 # The viewer (viewer/README.md): its core without a window (unit), and
 # what it draws, read back from an offscreen framebuffer under Xvfb with
 # Mesa's llvmpipe (integration; the binary runs inside xvfb-run).
