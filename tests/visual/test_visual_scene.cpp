@@ -92,7 +92,13 @@ TEST(VisualScene, EveryFieldRoundTrips) {
   const auto b = encoded(s);
   VisualScene d;
   ASSERT_EQ(decode_hsim_scene(b, d), SceneDecodeStatus::kOk);
-  EXPECT_EQ(std::memcmp(&d, &s, sizeof s), 0) << "a field did not survive the round trip";
+  // Every field is in the encoding: the decoded scene encodes to the same bytes
+  // (the struct's padding is not compared).
+  EXPECT_EQ(encoded(d), b) << "a field did not survive the round trip";
+  EXPECT_EQ(d.heli.rotor_clockwise, true);
+  EXPECT_EQ(d.heli.pilot_eye_body_m, s.heli.pilot_eye_body_m);
+  EXPECT_EQ(d.dynamics_dt_s, s.dynamics_dt_s);
+  EXPECT_EQ(d.sea.seed, s.sea.seed);
   EXPECT_EQ(scene_name(d.aircraft), "AW101-class (SAR, 14.6 t)");
 }
 

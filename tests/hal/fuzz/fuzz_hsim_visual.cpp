@@ -24,7 +24,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::array<std::byte, kHsimSceneBytes> b{};
     if (encode_hsim_scene(sc, b) != kHsimSceneBytes) std::abort();
     VisualScene again;
-    if (decode_hsim_scene(b, again) != SceneDecodeStatus::kOk || std::memcmp(&again, &sc, sizeof sc) != 0) std::abort();
+    std::array<std::byte, kHsimSceneBytes> b2{};
+    if (decode_hsim_scene(b, again) != SceneDecodeStatus::kOk || encode_hsim_scene(again, b2) != kHsimSceneBytes ||
+        b2 != b) {
+      std::abort();  // (compared as encodings: the struct's padding is not a field)
+    }
   }
   VisualFrame f;
   if (decode_hsim_visual(in, f) != HsimDecodeStatus::kOk) return 0;
