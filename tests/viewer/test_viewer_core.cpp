@@ -123,7 +123,7 @@ TEST(ViewerLink, ReceivesFromTheSocketAndRefusesABusyPort) {
   ::close(fd);
   int got = 0;
   for (int i = 0; i < 200 && link.counters().frames + link.counters().bad_length < 2; ++i) {
-    got += link.poll(0);
+    got += link.poll();
     ::usleep(1000);
   }
   EXPECT_EQ(got, 1);

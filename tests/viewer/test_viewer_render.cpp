@@ -321,12 +321,13 @@ TEST_F(ViewerRender, TheHudsNumbersAreDrawnWhereTheLayoutPutsThem) {
   EXPECT_EQ(changed_outside, 0) << "the airspeed changed pixels outside its box";
 }
 
-TEST(ViewerXr, WithoutARuntimeTheProbeSaysSoInOneLine) {
+TEST_F(ViewerRender, WithoutAnOpenXrRuntimeTheSessionSaysSoInOneLine) {
   ::setenv("XR_RUNTIME_JSON", "/nonexistent/openxr_runtime.json", 1);
-  const XrProbe p = probe_openxr();
-  EXPECT_FALSE(p.available);
-  EXPECT_NE(p.reason.find("OpenXR"), std::string::npos) << p.reason;
-  EXPECT_EQ(p.reason.find('\n'), std::string::npos);
+  std::string why;
+  const auto xr = XrStereo::open(g_gl->win, why);
+  EXPECT_EQ(xr, nullptr);
+  EXPECT_NE(why.find("no OpenXR runtime"), std::string::npos) << why;
+  EXPECT_EQ(why.find('\n'), std::string::npos);
 }
 
 TEST(ViewerXr, EyePosesAndAsymmetricFrustaFollowOpenXrsAxes) {

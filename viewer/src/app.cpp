@@ -219,7 +219,7 @@ int run_viewer(const ViewerOptions& o) {
         }
       }
       if (xr && !xr->poll()) last = true;
-      link.poll(now);
+      link.poll();
       input.head = mouse_head;
       if (tracker.active()) tracker.poll(input.head);
       if (link.scene_changes() != scenes_seen) {

@@ -105,7 +105,7 @@ void Link::accept(const std::byte* data, std::size_t size, std::int64_t rx_ns) n
   }
 }
 
-int Link::poll(std::int64_t /*now_ns*/) noexcept {
+int Link::poll() noexcept {
   alignas(8) std::array<std::byte, 2048> buf;
   alignas(cmsghdr) std::array<char, CMSG_SPACE(sizeof(timespec))> control;
   const std::uint64_t before = counters_.frames;

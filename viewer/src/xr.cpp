@@ -45,30 +45,6 @@ XrInstance create_instance(std::string& why) {
 }
 }  // namespace
 
-XrProbe probe_openxr() {
-  XrProbe p;
-  const XrInstance inst = create_instance(p.reason);
-  if (inst == XR_NULL_HANDLE) return p;
-  XrInstanceProperties props{};
-  props.type = XR_TYPE_INSTANCE_PROPERTIES;
-  if (XR_SUCCEEDED(xrGetInstanceProperties(inst, &props))) {
-    p.runtime = fmt::format("{} {}.{}.{}", props.runtimeName, XR_VERSION_MAJOR(props.runtimeVersion),
-                            XR_VERSION_MINOR(props.runtimeVersion), XR_VERSION_PATCH(props.runtimeVersion));
-  }
-  XrSystemGetInfo si{};
-  si.type = XR_TYPE_SYSTEM_GET_INFO;
-  si.formFactor = XR_FORM_FACTOR_HEAD_MOUNTED_DISPLAY;
-  XrSystemId sys = XR_NULL_SYSTEM_ID;
-  const XrResult rs = xrGetSystem(inst, &si, &sys);
-  if (XR_FAILED(rs)) {
-    p.reason = fmt::format("OpenXR runtime {} has no head-mounted display ({})", p.runtime, result_name(inst, rs));
-  } else {
-    p.available = true;
-  }
-  xrDestroyInstance(inst);
-  return p;
-}
-
 Camera xr_eye_camera(const Camera& head, const std::array<double, 3>& pos, const std::array<double, 4>& q) noexcept {
   // OpenXR view space (x right, y up, z back) -> camera FRD (x forward, y right, z down).
   const Eigen::Matrix3d xr_to_frd = (Eigen::Matrix3d() << 0, 0, -1, 1, 0, 0, 0, -1, 0).finished();

@@ -50,7 +50,7 @@ class Link {
   // Reads every datagram waiting; returns the number of new frames. Each
   // frame's receive time is the kernel's (SO_TIMESTAMPNS), on CLOCK_MONOTONIC:
   // when it arrived, not when the drawing loop came to read it.
-  int poll(std::int64_t now_ns) noexcept;
+  int poll() noexcept;
   // Feeds one datagram as if received at `rx_ns` (tests, replays).
   void accept(const std::byte* data, std::size_t size, std::int64_t rx_ns) noexcept;
 
