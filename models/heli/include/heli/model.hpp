@@ -3,6 +3,12 @@
 // articulated blades with blade-element aerodynamics, 3-state Pitt-Peters
 // inflow with ground effect, closed-form tail rotor, stabilizers, engines
 // with governor, rotor speed as a state. See models/heli/README.md.
+//
+// The model orchestrates its components, each in its own file with its own
+// tests: the main rotor (main_rotor.hpp), the tail rotor (tail_rotor.hpp),
+// the airframe's aerodynamics (airframe.hpp) and the engines with their
+// governor (engines.hpp). It owns the state vector, the coupled solve of
+// fuselage, drivetrain and blade accelerations, and the integration.
 #include <array>
 #include <cstdint>
 #include <span>
@@ -10,24 +16,14 @@
 
 #include "common/air_field.hpp"
 #include "common/kinematics.hpp"
+#include "heli/airframe.hpp"
+#include "heli/engines.hpp"
+#include "heli/main_rotor.hpp"
 #include "heli/params.hpp"
+#include "heli/rotor_state.hpp"
+#include "heli/tail_rotor.hpp"
 
 namespace hsim::heli {
-
-// Everything of the rotor system that is integrated, besides the fuselage.
-struct RotorState {
-  std::array<double, kMaxBlades> flap_rad{};      // beta, up positive
-  std::array<double, kMaxBlades> flap_rate_radps{};
-  std::array<double, kMaxBlades> lag_rad{};       // zeta, positive lagging (against rotation)
-  std::array<double, kMaxBlades> lag_rate_radps{};
-  std::array<double, 3> inflow{};                 // Pitt-Peters lambda0, lambda_s, lambda_c (hub axes, / Omega R)
-  double azimuth_rad = 0.0;                       // blade 0, from the tail in the direction of rotation, wrapped
-  double speed_radps = 0.0;                       // Omega
-  double tail_inflow = 0.0;                       // tail-rotor induced inflow nu (/ Omega_tr R_tr), lagged
-  std::array<double, kMaxEngines> engine_torque_Nm{};  // each engine, referred to the rotor shaft
-  double governor_integral_rad = 0.0;             // integral of (Omega_nominal - Omega)
-};
-static_assert(std::is_trivially_copyable_v<RotorState>);
 
 struct State {
   common::BodyKinematics body;
@@ -154,54 +150,37 @@ class Model {
 
   struct Derivative;  // defined in model.cpp
 
+  // The components (models/heli/README.md, "The model").
+  const MainRotorModel& main_rotor() const noexcept { return rotor_; }
+  const TailRotorModel& tail_rotor() const noexcept { return tail_rotor_; }
+  const AirframeModel& airframe() const noexcept { return airframe_; }
+
  private:
   // The air at the parts (with an air field), read at the first evaluation of
   // a step and held over its others (model.cpp).
   struct AirAtParts;
+  // One evaluation's body motion and rotor kinematics (model.cpp).
+  struct Eval;
+  struct Accelerations;
   void derivatives(const State& x, const Inputs& in, double density, double speed_of_sound, bool captive, Derivative& d,
                    Outputs* out, AirAtParts* air) const noexcept;
-  // The sections of one evaluation (model.cpp), in the order derivatives() calls them.
-  struct Eval;
-  struct BladeFrames;
-  struct RotorLoads;
-  struct TailRotorLoads;
-  struct AirframeLoads;
-  struct EngineTorques;
-  struct Accelerations;
   Eval kinematics(const State& x, const Inputs& in, double density, bool captive, AirAtParts* air) const noexcept;
-  void blade_frames(const State& x, const Inputs& in, const Eval& ev, BladeFrames& bf, AirAtParts* air) const noexcept;
-  void element_air(const common::AirField& field, const Eval& ev, const BladeFrames& bf, AirAtParts& air) const noexcept;
-  void element_loads(const Eval& ev, const BladeFrames& bf, std::size_t blade, RotorLoads& rl, Vec3& f_aero,
-                     Vec3& m_aero) const noexcept;
-  void blade_loads(const State& x, const Eval& ev, const BladeFrames& bf, RotorLoads& rl, Derivative& d,
-                   Outputs* out) const noexcept;
-  void hub_jacobians(const Eval& ev, RotorLoads& rl) const noexcept;
-  void inflow_rates(const Eval& ev, const RotorLoads& rl, Derivative& d, Outputs* out) const noexcept;
-  TailRotorLoads tail_rotor(const State& x, const Inputs& in, const Eval& ev, Derivative& d) const noexcept;
-  AirframeLoads airframe(const Eval& ev, const RotorLoads& rl) const noexcept;
-  EngineTorques engines(const State& x, const Inputs& in, const Eval& ev, Derivative& d) const noexcept;
   Accelerations coupled_solve(const State& x, const Inputs& in, const Eval& ev, const RotorLoads& rl,
-                              const TailRotorLoads& tr, const AirframeLoads& af, const EngineTorques& en,
+                              const TailRotorLoads& tr, const AirframeLoads& af, const EngineOutput& en,
                               Derivative& d) const noexcept;
   void body_derivatives(const State& x, const Eval& ev, const Accelerations& acc, Derivative& d) const noexcept;
   void fill_outputs(const State& x, const Eval& ev, const RotorLoads& rl, const TailRotorLoads& tr, const AirframeLoads& af,
-                    const EngineTorques& en, const Accelerations& acc, Outputs& out) const noexcept;
+                    const EngineOutput& en, const Accelerations& acc, Outputs& out) const noexcept;
   Status integrate(State& state, const Inputs& in, double dt, bool captive, Outputs* out) const noexcept;
 
   Params p_;
-  // Blade-element stations: radius from the shaft, span width, lift weight (tip loss).
-  std::array<double, kMaxStations> st_r_m_{};
-  std::array<double, kMaxStations> st_dr_m_{};
-  std::array<double, kMaxStations> st_lift_w_{};
-  std::array<double, kMaxStations> st_twist_rad_{};
-  std::array<double, kMaxBlades> blade_cos_{}, blade_sin_{};  // of 2 pi k / N_b
-  double tan_delta3_ = 0.0;
+  MainRotorModel rotor_;
+  TailRotorModel tail_rotor_;
+  AirframeModel airframe_;
   double fus_mass_kg_ = 0.0;
   Vec3 fus_cg_body_m_ = Vec3::Zero();      // fuselage (non-blade) CG relative to the aircraft CG
   Eigen::Matrix<double, 6, 6> mass_matrix_ = Eigen::Matrix<double, 6, 6>::Identity();  // fuselage about the CG
   Eigen::Matrix3d fus_inertia_kgm2_ = Eigen::Matrix3d::Identity();
-  Eigen::Matrix3d body_to_hub_ = Eigen::Matrix3d::Identity();  // includes the mirror for clockwise rotors
-  Vec3 tail_thrust_dir_body_ = Vec3::UnitY();
 };
 
 }  // namespace hsim::heli

@@ -124,7 +124,7 @@ struct Surface {
   double aspect_ratio = 4.0;
   double incidence_rad = 0.0;  // horizontal: leading edge up positive; vertical: leading edge to the left positive
   // The main rotor's wake on this surface (horizontal stabilizer only): 0
-  // none; 1 the vortex-cylinder downwash (model.cpp, airframe) wherever the
+  // none; 1 the vortex-cylinder downwash (src/airframe.cpp) wherever the
   // skewed wake covers the surface. In [0, 2].
   double main_rotor_wake_factor = 0.0;
 };
