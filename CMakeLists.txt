@@ -1,9 +1,10 @@
 cmake_minimum_required(VERSION 3.25)
 project(hsim VERSION 0.1.0 LANGUAGES CXX)
 
-# Layering (design.md section 1): app -> tasks -> {models, hal, rt}; hal -> rt;
-# models -> Eigen only. Each folder is one library whose include directory is
-# private to it, so a wrong-direction #include fails to compile.
+# Layering (docs/architecture.md): app -> tasks -> {flight, hal, rt, config};
+# flight -> models; hal -> rt; models -> Eigen only. Each folder is one library
+# whose include directory is its own, so a wrong-direction #include fails to
+# compile.
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -48,6 +49,7 @@ add_subdirectory(rt)
 add_subdirectory(models)
 add_subdirectory(hal)
 add_subdirectory(config)
+add_subdirectory(flight)
 add_subdirectory(tasks)
 if(HSIM_BUILD_VIEWER)
   add_subdirectory(viewer)

@@ -20,6 +20,7 @@
 
 #include "airwake/table.hpp"
 #include "commands.hpp"
+#include "history_file.hpp"
 #include "common/units.hpp"
 #include "config/toml_reader.hpp"
 #include "load_setup.hpp"
@@ -59,34 +60,20 @@ Air air_at(const airwake::Table& t, double angle_rad, const Vec3& p_ship) {
 
 // The rotor hub's path in ship axes, from a run's history.csv.
 std::vector<Vec3> hub_path(const std::string& csv, const tasks::SimSetup& s) {
-  std::ifstream in(csv);
-  if (!in) throw std::runtime_error("cannot read " + csv);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> cols;
-  {
-    std::stringstream ss(line);
-    std::string c;
-    while (std::getline(ss, c, ',')) cols.push_back(c);
+  const HistoryFile h = HistoryFile::read(csv);
+  if (h.empty()) throw std::runtime_error("cannot read " + csv);
+  for (const tasks::HistoryName n : {tasks::HistoryName("rel_x_m"), tasks::HistoryName("rel_y_m"),
+                                     tasks::HistoryName("wheel_height_m")}) {
+    if (!h.has(n)) throw std::runtime_error(fmt::format("{}: no column {}", csv, n.name));
   }
-  const auto col = [&](const char* name) {
-    const auto it = std::find(cols.begin(), cols.end(), name);
-    if (it == cols.end()) throw std::runtime_error(fmt::format("{}: no column {}", csv, name));
-    return static_cast<std::size_t>(it - cols.begin());
-  };
-  const std::size_t cx = col("rel_x_m"), cy = col("rel_y_m"), ch = col("wheel_height_m");
+  const std::vector<double>&x = h.col("rel_x_m"), &y = h.col("rel_y_m"), &wheel = h.col("wheel_height_m");
   double wheel_z = 0.0;
   for (const auto& leg : s.gear) wheel_z = std::max(wheel_z, leg.position_body_m.z());
   const double hub_above_wheels = wheel_z - s.aircraft.main_rotor.hub_position_body_m.z();
   const Vec3& spot = s.ship.deck.spot_ship_m;
   std::vector<Vec3> path;
-  while (std::getline(in, line)) {
-    std::vector<double> v;
-    std::stringstream ss(line);
-    std::string f;
-    while (std::getline(ss, f, ',')) v.push_back(std::strtod(f.c_str(), nullptr));
-    if (v.size() <= std::max({cx, cy, ch})) continue;
-    path.emplace_back(spot.x() + v[cx], spot.y() + v[cy], spot.z() - v[ch] - hub_above_wheels);
+  for (std::size_t i = 0; i < h.rows() && i < x.size() && i < y.size() && i < wheel.size(); ++i) {
+    path.emplace_back(spot.x() + x[i], spot.y() + y[i], spot.z() - wheel[i] - hub_above_wheels);
   }
   return path;
 }

@@ -24,9 +24,16 @@
 namespace hsim::app {
 namespace {
 
-// CPU cost of each synthetic task relative to --load-us (the dynamics cost).
-constexpr double kLoadShare[] = {1.0, 0.25, 0.5, 0.75};
-static_assert(std::size(kLoadShare) == tasks::flight_task_specs().size());
+// The simulation's own tasks (the rig's left out), each with the CPU cost of
+// its synthetic job relative to --load-us (the dynamics cost), bound by id.
+struct SyntheticTask {
+  tasks::TaskId id;
+  double load_share;
+};
+constexpr SyntheticTask kSynthetic[] = {{tasks::TaskId::kDynamics, 1.0},
+                                        {tasks::TaskId::kSas, 0.25},
+                                        {tasks::TaskId::kVisual, 0.5},
+                                        {tasks::TaskId::kAutopilot, 0.75}};
 
 class BusyTask final : public rt::Task {
  public:
@@ -72,13 +79,12 @@ void run_exec_test(const Options& o) {
   if (!o.rt.empty() && !rt::parse_rt_policy(o.rt, cfg.rt)) throw std::runtime_error("--rt must be off, try or require");
   if (o.cpu >= -1) cfg.cpu = o.cpu;
 
-  const auto specs = tasks::flight_task_specs();
   std::vector<std::unique_ptr<BusyTask>> jobs;
   std::vector<rt::ScheduledTask> table;
-  for (std::size_t i = 0; i < specs.size(); ++i) {
-    const double cost_us = o.load_us * kLoadShare[i];
+  for (const SyntheticTask& t : kSynthetic) {
+    const double cost_us = o.load_us * t.load_share;
     jobs.push_back(std::make_unique<BusyTask>(static_cast<rt::Nanos>(cost_us * 1e3)));
-    table.push_back({specs[i], jobs.back().get()});
+    table.push_back({tasks::schedule_row(t.id).spec, jobs.back().get()});
     // Declare a budget with 25% margin over the synthetic cost, so the
     // schedulability check judges the load actually asked for.
     table.back().spec.budget_us = static_cast<std::uint32_t>(std::ceil(std::max(1.0, cost_us * 1.25)));

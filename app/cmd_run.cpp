@@ -18,7 +18,9 @@
 
 #include <fmt/format.h>
 
+#include "atomic_file.hpp"
 #include "commands.hpp"
+#include "history_file.hpp"
 #include "inceptor_run.hpp"
 #include "ios/ios_server.hpp"
 #include "common/units.hpp"
@@ -218,6 +220,8 @@ void run(const Options& o) {
       nullptr);
   if (!o.no_history) {
     if (std::string err = sim.start_recording(dir + "/history.csv"); !err.empty()) throw std::runtime_error(err);
+    // Its columns, units and meanings, for tools (tasks/history.hpp).
+    write_atomically(dir + "/history-columns.json", history_columns_json().dump(2) + "\n");
   }
   // What happens on the real clock, and when (run_events.hpp).
   std::unique_ptr<RunEventLog> events;

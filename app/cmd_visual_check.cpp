@@ -189,12 +189,16 @@ void run_visual_check(const Options& o) {
 
   rt::Latest<Sample> samples;
   rt::Latest<DynState> state;
-  const auto specs = tasks::flight_task_specs();
+  const auto spec = [](tasks::TaskId id) { return tasks::schedule_row(id).spec; };
   Dynamics dyn(samples, state, static_cast<rt::Nanos>(o.load_us * 1e3));
   Busy sas(static_cast<rt::Nanos>(o.load_us * 0.25e3));
   Visual vis(state, link, *monitor, to_origin(vcfg, config::ScenarioConfig{}));
   Busy ap(static_cast<rt::Nanos>(o.load_us * 0.75e3));
-  std::vector<rt::ScheduledTask> table = {{specs[0], &dyn}, {specs[1], &sas}, {specs[2], &vis}, {specs[3], &ap}};
+  using tasks::TaskId;
+  std::vector<rt::ScheduledTask> table = {{spec(TaskId::kDynamics), &dyn},
+                                          {spec(TaskId::kSas), &sas},
+                                          {spec(TaskId::kVisual), &vis},
+                                          {spec(TaskId::kAutopilot), &ap}};
   table[0].spec.budget_us = static_cast<std::uint32_t>(std::ceil(o.load_us * 1.25 + 20));
   rt::ExecutiveOptions eo;
   eo.tick_ns = dt;

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "atomic_file.hpp"
+#include "tasks/history.hpp"
 
 namespace hsim::app {
 namespace {
@@ -125,6 +126,12 @@ void write_debrief_page(const std::string& dir, const nlohmann::json& s) {
                      lines > kMaxEventRows ? fmt::format(" (the first {} here)", kMaxEventRows) : "");
     h += row({"t (s)", "source", "event", "details"}, "th");
     for (const std::string& r : rows) h += r;
+    h += "</table>\n";
+  }
+  if (std::filesystem::exists(dir + "/history.csv")) {
+    // What each column of history.csv is (tasks/history.hpp; also history-columns.json).
+    h += "<h2>The columns of history.csv</h2>\n<table>\n" + row({"column", "unit", "what it is"}, "th");
+    for (const tasks::HistoryColumn& c : tasks::kHistoryColumns) h += row({c.name, c.unit, c.meaning});
     h += "</table>\n";
   }
   h += "</body></html>\n";

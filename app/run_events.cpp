@@ -139,58 +139,58 @@ void RunEventLog::poll_instructor(std::int64_t now, const tasks::SimState* st) {
   const double tick_s = static_cast<double>(ex_.options().tick_ns) * 1e-9;
   while (instructor_->applied.pop(a)) {
     nlohmann::json f = {{"seq", a.command.seq},
-                        {"command", tasks::to_string(a.command.kind)},
+                        {"command", tasks::to_string(a.command.kind())},
                         {"tick", a.tick},
                         {"effective_tick", a.effective_tick},
                         {"changed", a.changed}};
     const tasks::IosCommand& c = a.command;
-    switch (c.kind) {
-      case tasks::IosCommandKind::kWind:
-        f["from_deg"] = c.a;
-        f["speed_kt"] = c.b;
-        break;
-      case tasks::IosCommandKind::kShip:
-        f["speed_kt"] = c.a;
-        f["heading_deg"] = c.b;
-        break;
-      case tasks::IosCommandKind::kRestart: {
+    namespace cmd = tasks::cmd;
+    struct Fields {
+      nlohmann::json& f;
+      const tasks::InstructorLink& link;
+      std::uint32_t seq;
+      void operator()(const cmd::Freeze&) const {}
+      void operator()(const cmd::Run&) const {}
+      void operator()(const cmd::Wind& w) const {
+        f["from_deg"] = w.from_deg;
+        f["speed_kt"] = w.speed_kt;
+      }
+      void operator()(const cmd::Ship& s) const {
+        f["speed_kt"] = s.speed_kt;
+        f["heading_deg"] = s.heading_deg;
+      }
+      void operator()(const cmd::Restart&) const {
         tasks::Restart r;
-        instructor_->restart.read(r);
-        if (r.seq == c.seq) {
+        link.restart.read(r);
+        if (r.seq == seq) {
           f["x_m"] = r.rel_x_m;
           f["y_m"] = r.rel_y_m;
           f["height_m"] = r.height_m;
         }
-        break;
       }
-      case tasks::IosCommandKind::kSea:
-        if (const int n = ship::bales_sea_state_of(c.a, c.b); n != 0) f["sea_state"] = n;
-        f["hs_m"] = c.a;
-        f["tp_s"] = c.b;
-        f["from_deg"] = tasks::reciprocal_deg(c.c);
-        f["fade_s"] = c.d;
-        break;
-      case tasks::IosCommandKind::kAutopilot: f["engaged"] = c.a != 0.0; break;
-      case tasks::IosCommandKind::kAfcs: {
-        const auto bits = static_cast<std::uint32_t>(c.a);
+      void operator()(const cmd::Sea& s) const {
+        if (const int n = ship::bales_sea_state_of(s.hs_m, s.tp_s); n != 0) f["sea_state"] = n;
+        f["hs_m"] = s.hs_m;
+        f["tp_s"] = s.tp_s;
+        f["from_deg"] = tasks::reciprocal_deg(s.toward_deg);
+        f["fade_s"] = s.fade_s;
+      }
+      void operator()(const cmd::Autopilot& ap) const { f["engaged"] = ap.engaged; }
+      void operator()(const cmd::Afcs& m) const {
         nlohmann::json modes = nlohmann::json::array();
-        for (const tasks::AfcsModeName& m : tasks::kAfcsModeNames) {
-          if ((bits & m.bit) != 0) modes.push_back(m.name);
+        for (const tasks::AfcsModeName& n : tasks::kAfcsModeNames) {
+          if ((m.modes & n.bit) != 0) modes.push_back(n.name);
         }
         f["modes"] = modes;
-        break;
       }
-      case tasks::IosCommandKind::kFailure: {
-        const auto fl = static_cast<tasks::Failure>(static_cast<int>(c.a));
-        f["failure"] = tasks::to_string(fl);
-        f["active"] = c.b != 0.0;
-        if (fl == tasks::Failure::kEngine) f["engine"] = static_cast<int>(c.c);
-        if (fl == tasks::Failure::kInceptor) f["axis"] = std::string(hal::axis_name(static_cast<hal::Axis>(static_cast<int>(c.c))));
-        break;
+      void operator()(const cmd::Fail& fl) const {
+        f["failure"] = tasks::to_string(fl.which);
+        f["active"] = fl.active;
+        if (fl.which == tasks::Failure::kEngine) f["engine"] = fl.index;
+        if (fl.which == tasks::Failure::kInceptor) f["axis"] = std::string(hal::axis_name(static_cast<hal::Axis>(fl.index)));
       }
-      case tasks::IosCommandKind::kFreeze:
-      case tasks::IosCommandKind::kRun: break;
-    }
+    };
+    std::visit(Fields{f, *instructor_, c.seq}, c.what);
     write(now, "ios", "command", f, a.t_s);
     f["t_s"] = a.t_s;
     const std::lock_guard<std::mutex> lock(kept_mutex_);

@@ -16,42 +16,14 @@
 #include "debrief.hpp"
 #include "atomic_file.hpp"
 #include "gnuplot.hpp"
+#include "history_file.hpp"
 #include "pilot/pilot.hpp"
 #include "rt/report.hpp"
 
 namespace hsim::app {
 namespace {
 
-// Columns of history.csv by name.
-struct Table {
-  std::vector<std::string> names;
-  std::vector<std::vector<double>> cols;
-  const std::vector<double>& col(const std::string& n) const {
-    static const std::vector<double> empty;
-    for (std::size_t i = 0; i < names.size(); ++i) {
-      if (names[i] == n) return cols[i];
-    }
-    return empty;
-  }
-};
-
-Table read_csv(const std::string& path) {
-  Table t;
-  std::ifstream f(path);
-  std::string line;
-  if (!std::getline(f, line)) return t;
-  std::stringstream hs(line);
-  for (std::string n; std::getline(hs, n, ',');) t.names.push_back(n);
-  t.cols.resize(t.names.size());
-  while (std::getline(f, line)) {
-    std::stringstream ls(line);
-    std::size_t i = 0;
-    for (std::string v; std::getline(ls, v, ',') && i < t.cols.size(); ++i) t.cols[i].push_back(std::strtod(v.c_str(), nullptr));
-  }
-  return t;
-}
-
-Series series(const Table& t, const std::string& y, const std::string& label, double scale = 1.0) {
+Series series(const HistoryFile& t, tasks::HistoryName y, const std::string& label, double scale = 1.0) {
   Series s;
   s.label = label;
   s.x = t.col("t_s");
@@ -107,7 +79,7 @@ void add_rig_sections(nlohmann::json& j, const tasks::Simulation& sim) {
   }
 }
 
-std::string make_plots(const std::string& dir, const Table& t, const mission::MissionStatus& m, const rt::Executive& ex) {
+std::string make_plots(const std::string& dir, const HistoryFile& t, const mission::MissionStatus& m, const rt::Executive& ex) {
   std::string errors;
   auto keep = [&](const std::string& e) {
     if (!e.empty()) errors += e + "; ";
@@ -399,7 +371,7 @@ nlohmann::json write_run_report(const std::string& dir, const LoadedSetup& setup
     if (extra.contains("inceptors")) {
       for (const auto& src : extra["inceptors"]["sources"]) names.push_back(src["name"].get<std::string>());
     }
-    const std::string err = make_plots(dir, read_csv(dir + "/history.csv"), m, ex) + write_latency_plots(dir, sim, ex, names);
+    const std::string err = make_plots(dir, HistoryFile::read(dir + "/history.csv"), m, ex) + write_latency_plots(dir, sim, ex, names);
     if (!err.empty()) j["plot_errors"] = err;
   }
   j["report_dir"] = dir;

@@ -11,8 +11,8 @@ if(HSIM_TSAN)
   add_link_options(-fsanitize=thread)
 endif()
 
-# hsim_library(name folder [DEPS ...]) : one library per folder, include dir
-# <folder>/include, warnings on.
+# hsim_defaults(target): the house warnings and C++20, for every hsim target
+# (each folder's CMakeLists.txt adds its library with include/ public).
 function(hsim_defaults target)
   target_compile_options(${target} PRIVATE ${HSIM_WARNINGS})
   target_compile_features(${target} PUBLIC cxx_std_20)

@@ -114,29 +114,31 @@ std::string parse_ios_command(const nlohmann::json& body, int engine_count, IosR
   std::string err;
   out = IosRequest{};
   tasks::IosCommand& k = out.command;
-  using K = tasks::IosCommandKind;
+  namespace cmd = tasks::cmd;
   if (c == "freeze") {
-    k.kind = K::kFreeze;
+    k.what = cmd::Freeze{};
   } else if (c == "run") {
-    k.kind = K::kRun;
+    k.what = cmd::Run{};
   } else if (c == "wind") {
-    k.kind = K::kWind;
-    k.a = number_field(body, "from_deg", 0.0, 360.0, "deg, the direction the wind blows from", err);
-    k.b = number_field(body, "speed_kt", 0.0, 80.0, "kt", err);
+    cmd::Wind w;
+    w.from_deg = number_field(body, "from_deg", 0.0, 360.0, "deg, the direction the wind blows from", err);
+    w.speed_kt = number_field(body, "speed_kt", 0.0, 80.0, "kt", err);
+    k.what = w;
   } else if (c == "reset") {
-    k.kind = K::kRestart;
+    k.what = cmd::Restart{};
     out.restart.to_start = true;
   } else if (c == "reposition") {
-    k.kind = K::kRestart;
+    k.what = cmd::Restart{};
     out.restart.rel_x_m = number_field(body, "x_m", -3000.0, 3000.0, "m forward of the landing spot, ship axes", err);
     out.restart.rel_y_m = number_field(body, "y_m", -3000.0, 3000.0, "m starboard of the landing spot, ship axes", err);
     out.restart.height_m = number_field(body, "height_m", 1.0, 600.0, "m of the wheels over the deck", err);
   } else if (c == "ship") {
-    k.kind = K::kShip;
-    k.a = number_field(body, "speed_kt", 0.0, 30.0, "kt", err);
-    k.b = number_field(body, "heading_deg", 0.0, 360.0, "deg true", err);
+    cmd::Ship sh;
+    sh.speed_kt = number_field(body, "speed_kt", 0.0, 30.0, "kt", err);
+    sh.heading_deg = number_field(body, "heading_deg", 0.0, 360.0, "deg true", err);
+    k.what = sh;
   } else if (c == "sea") {
-    k.kind = K::kSea;
+    cmd::Sea sea;
     if (body.contains("sea_state")) {
       if (body.contains("hs_m") || body.contains("tp_s")) return "give either 'sea_state' or 'hs_m' and 'tp_s', not both";
       const double n = number_field(body, "sea_state", 2.0, 8.0, "(Bales 1983, North Atlantic)", err);
@@ -144,22 +146,23 @@ std::string parse_ios_command(const nlohmann::json& body, int engine_count, IosR
       if (err.empty() && (n != std::floor(n) || !ship::SeaParams::from_sea_state(static_cast<int>(n), sp))) {
         err = "'sea_state' must be a whole number in [2, 8]";
       }
-      k.a = sp.hs_m;
-      k.b = sp.tp_s;
+      sea.hs_m = sp.hs_m;
+      sea.tp_s = sp.tp_s;
     } else {
-      k.a = number_field(body, "hs_m", 0.0, 14.0, "m, the significant wave height (or give 'sea_state')", err);
-      k.b = number_field(body, "tp_s", 3.0, 25.0, "s, the peak period", err);
+      sea.hs_m = number_field(body, "hs_m", 0.0, 14.0, "m, the significant wave height (or give 'sea_state')", err);
+      sea.tp_s = number_field(body, "tp_s", 3.0, 25.0, "s, the peak period", err);
     }
-    // The direction the waves come from; unchanged if not given (queue() fills it in).
-    k.c = body.contains("from_deg") ? number_field(body, "from_deg", 0.0, 360.0, "deg true, where the waves come from", err)
-                                    : std::nan("");
-    k.d = body.contains("fade_s") ? number_field(body, "fade_s", 5.0, 600.0, "s, the time the change takes", err) : kSeaFadeS;
+    // Where the waves come from, turned into where they go by queue(); unchanged if not given (NaN).
+    sea.toward_deg = body.contains("from_deg")
+                         ? number_field(body, "from_deg", 0.0, 360.0, "deg true, where the waves come from", err)
+                         : std::nan("");
+    sea.fade_s = body.contains("fade_s") ? number_field(body, "fade_s", 5.0, 600.0, "s, the time the change takes", err)
+                                         : kSeaFadeS;
+    k.what = sea;
   } else if (c == "autopilot") {
-    k.kind = K::kAutopilot;
     if (!body.contains("engaged")) err = "'engaged' (true or false) is missing";
-    k.a = bool_field(body, "engaged", false, err) ? 1.0 : 0.0;
+    k.what = cmd::Autopilot{bool_field(body, "engaged", false, err)};
   } else if (c == "afcs") {
-    k.kind = K::kAfcs;
     std::uint32_t bits = 0;
     for (const tasks::AfcsModeName& m : tasks::kAfcsModeNames) {
       if (bool_field(body, m.name, m.bit == tasks::kAfcsSas, err)) bits |= m.bit;  // SAS on unless said, holds off
@@ -171,9 +174,8 @@ std::string parse_ios_command(const nlohmann::json& body, int engine_count, IosR
         err = fmt::format("unknown AFCS mode '{}' (sas, attitude, altitude, radar_altitude, heading, airspeed)", key);
       }
     }
-    k.a = bits;
+    k.what = cmd::Afcs{bits};
   } else if (c == "failure") {
-    k.kind = K::kFailure;
     if (!body.contains("failure") || !body.at("failure").is_string()) {
       return "'failure' is missing (engine, all_engines, sas, tail_rotor_drive, inceptor)";
     }
@@ -183,19 +185,22 @@ std::string parse_ios_command(const nlohmann::json& body, int engine_count, IosR
       if (f == tasks::to_string(static_cast<tasks::Failure>(i))) which = i;
     }
     if (which < 0) return fmt::format("unknown failure '{}' (engine, all_engines, sas, tail_rotor_drive, inceptor)", f);
-    k.a = which;
-    k.b = bool_field(body, "active", true, err) ? 1.0 : 0.0;
-    if (static_cast<tasks::Failure>(which) == tasks::Failure::kEngine) {
-      k.c = number_field(body, "engine", 1.0, engine_count, "the engine's number", err);
-      if (err.empty() && k.c != std::floor(k.c)) err = "'engine' must be a whole number";
-    } else if (static_cast<tasks::Failure>(which) == tasks::Failure::kInceptor) {
+    cmd::Fail fl;
+    fl.which = static_cast<tasks::Failure>(which);
+    fl.active = bool_field(body, "active", true, err);
+    if (fl.which == tasks::Failure::kEngine) {
+      const double n = number_field(body, "engine", 1.0, engine_count, "the engine's number", err);
+      if (err.empty() && n != std::floor(n)) err = "'engine' must be a whole number";
+      fl.index = static_cast<int>(n);
+    } else if (fl.which == tasks::Failure::kInceptor) {
       hal::Axis axis{};
       if (!body.contains("axis") || !body.at("axis").is_string() ||
           !hal::parse_axis(body.at("axis").get<std::string>(), axis)) {
         err = "'axis' must be one of cyclic_x, cyclic_y, collective, pedals";
       }
-      k.c = static_cast<double>(axis);
+      fl.index = static_cast<int>(axis);
     }
+    k.what = fl;
   } else {
     return fmt::format("unknown command '{}' (freeze, run, wind, reset, reposition, ship, sea, autopilot, afcs, failure)", c);
   }
@@ -384,7 +389,7 @@ struct IosServer::Impl {
                       "application/json");
     };
     nlohmann::json reply = {{"ok", true}};
-    if (c.kind == tasks::IosCommandKind::kRestart) {
+    if (c.kind() == tasks::IosCommandKind::kRestart) {
       // Trimmed here, off the periodic path; the tasks read it at the restart's boundary.
       tasks::Restart r;
       if (std::string err = sim.prepare_restart(rq.restart, r); !err.empty()) {
@@ -396,7 +401,7 @@ struct IosServer::Impl {
       // first (the motion platform parks), and the instructor runs it again.
       if (!sim.instructor().clock.planned_frozen()) {
         tasks::IosCommand f;
-        f.kind = tasks::IosCommandKind::kFreeze;
+        f.what = tasks::cmd::Freeze{};
         f.seq = next_seq;
         if (!sim.instructor().commands.push(f)) return full();
         reply["froze"] = f.seq;
@@ -407,29 +412,30 @@ struct IosServer::Impl {
       r.seq = c.seq;
       sim.instructor().restart.publish(r);
     }
-    if (c.kind == tasks::IosCommandKind::kSea) {
+    if (auto* sea = std::get_if<tasks::cmd::Sea>(&c.what)) {
       // Built here, off the periodic path, and offered under the command's seq.
       tasks::SimState st;
       const double toward_now = sim.state().read(st) != 0 ? st.sea.toward_deg : sim.setup().sea.toward_deg;
-      c.c = std::isnan(c.c) ? toward_now : tasks::reciprocal_deg(c.c);
-      if (std::string err = sim.offer_sea(c.a, c.b, c.c, next_seq); !err.empty()) {
+      // parse_ios_command left where the waves come from (NaN: not given).
+      sea->toward_deg = std::isnan(sea->toward_deg) ? toward_now : tasks::reciprocal_deg(sea->toward_deg);
+      if (std::string err = sim.offer_sea(sea->hs_m, sea->tp_s, sea->toward_deg, next_seq); !err.empty()) {
         res.status = 409;
         res.set_content(nlohmann::json{{"ok", false}, {"error", err}}.dump(), "application/json");
         return;
       }
-      reply["hs_m"] = c.a;
-      reply["tp_s"] = c.b;
-      reply["toward_deg"] = c.c;
-      reply["fade_s"] = c.d;
+      reply["hs_m"] = sea->hs_m;
+      reply["tp_s"] = sea->tp_s;
+      reply["toward_deg"] = sea->toward_deg;
+      reply["fade_s"] = sea->fade_s;
     }
     c.seq = next_seq;
     if (!sim.instructor().commands.push(c)) {
-      if (c.kind == tasks::IosCommandKind::kSea) sim.instructor().sea.withdraw();
+      if (c.kind() == tasks::IosCommandKind::kSea) sim.instructor().sea.withdraw();
       return full();
     }
     ++next_seq;
     queued.fetch_add(1, std::memory_order_relaxed);
-    if (c.kind == tasks::IosCommandKind::kRestart) {
+    if (c.kind() == tasks::IosCommandKind::kRestart) {
       // The prepared start stays put until every model task has read it: its
       // boundary at least 16 ticks in the past (or the run has ended).
       ++restarts_sent;
@@ -441,7 +447,7 @@ struct IosServer::Impl {
       }
     }
     reply["seq"] = c.seq;
-    reply["command"] = tasks::to_string(c.kind);
+    reply["command"] = tasks::to_string(c.kind());
     res.set_content(reply.dump(), "application/json");
   }
 

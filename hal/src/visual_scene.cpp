@@ -48,7 +48,7 @@ std::size_t encode_hsim_scene(const VisualScene& s, std::span<std::byte, kHsimSc
   w.f64(s.origin_altitude_m);                          // 184
   w.f64(s.max_torque_fraction);                        // 192
   const VisualSceneSea& a = s.sea;
-  w.u32(a.spectrum);                                   // 200
+  w.u32(static_cast<std::uint32_t>(a.spectrum));       // 200
   w.u32(a.n_frequencies);                              // 204
   w.u32(a.n_directions);                               // 208
   w.u32(0);                                            // 212 reserved
@@ -124,7 +124,7 @@ SceneDecodeStatus decode_hsim_scene(std::span<const std::byte> d, VisualScene& o
   s.origin_altitude_m = r.f64();
   s.max_torque_fraction = r.f64();
   VisualSceneSea& a = s.sea;
-  a.spectrum = r.u32();
+  a.spectrum = static_cast<SceneSpectrum>(r.u32());
   a.n_frequencies = r.u32();
   a.n_directions = r.u32();
   r.u32();
@@ -157,7 +157,7 @@ SceneDecodeStatus decode_hsim_scene(std::span<const std::byte> d, VisualScene& o
   r.f64s(h.main_gear_body_m);
   h.rotor_omega_nominal_radps = r.f64();
   s.dynamics_dt_s = r.f64();
-  const bool ok = (flags & ~kFlagRotorClockwise) == 0 && named(s.scenario) && named(s.aircraft) && named(s.ship_name) && a.spectrum <= kSceneSeaCalm &&
+  const bool ok = (flags & ~kFlagRotorClockwise) == 0 && named(s.scenario) && named(s.aircraft) && named(s.ship_name) && a.spectrum <= SceneSpectrum::kCalm &&
                   h.blade_count <= 8 && h.tail_blade_count <= 8 &&
                   finite({s.origin_latitude_rad, s.origin_longitude_rad, s.origin_altitude_m, s.max_torque_fraction,
                           a.hs_m, a.tp_s, a.gamma, a.toward_deg, a.spreading_s, a.omega_min_over_peak,

@@ -87,6 +87,7 @@ void Executive::job(std::size_t i, std::uint64_t k, Nanos release, Nanos wake, b
   const TaskSpec& spec = table_[i];
   TaskStats& st = *stats_[i];
   TickContext ctx;
+  ctx.clock = options_.clock;
   ctx.release = k;
   ctx.tick = spec.offset + k * spec.divisor;
   ctx.release_time_ns = release;

@@ -1,4 +1,5 @@
 #include "tasks/autopilot_task.hpp"
+#include "tasks/task_parts.hpp"
 
 namespace hsim::tasks {
 
@@ -42,6 +43,11 @@ void AutopilotTask::step(const rt::TickContext& ctx) noexcept {
   po.phase = static_cast<int>(c.phase);
   po.target_m = c.target_position_m;
   io_.pilot_pub.publish(po);
+}
+
+std::unique_ptr<rt::Task> make_autopilot_task(TaskParts& p) {
+  return std::make_unique<AutopilotTask>(p.setup.pilot, p.trim, p.setup.scenario.autopilot,
+                                         AutopilotTask::Io{p.data.state, p.data.pilot});
 }
 
 }  // namespace hsim::tasks

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "rt/time.hpp"
+#include "tasks/task_parts.hpp"
 
 namespace hsim::tasks {
 
@@ -115,6 +116,16 @@ void LoadingTask::step(const rt::TickContext& ctx) noexcept {
     r.reported_trim_m[i] = l.trim_m[i];
   }
   io_.loading_report_pub.publish(r);
+}
+
+bool loading_task_present(const SimSetup& s) { return s.loading.has_value(); }
+std::uint32_t loading_task_divisor(const SimSetup& s) { return LoadingTask::divisor_for(s.loading->link.rate_hz, s.dt_s); }
+
+std::unique_ptr<rt::Task> make_loading_task(TaskParts& p) {
+  const SimSetup& s = p.setup;
+  DataPath& d = p.data;
+  return std::make_unique<LoadingTask>(*s.loading, s.dt_s, s.rig_links, s.afcs.backdriven_sticks, p.trim.stick,
+                                       LoadingTask::Io{d.afcs, d.controls, d.loader_inceptor, d.loading_report});
 }
 
 }  // namespace hsim::tasks

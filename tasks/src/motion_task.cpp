@@ -11,6 +11,7 @@
 
 #include "common/frames.hpp"
 #include "rt/time.hpp"
+#include "tasks/task_parts.hpp"
 
 namespace hsim::tasks {
 
@@ -142,6 +143,14 @@ motion::SafetyState MotionTask::park(double max_wait_s) noexcept {
     if (o.state == motion::SafetyState::kOff || o.state == motion::SafetyState::kFault) return o.state;
     if (rt::monotonic_now() >= deadline) return o.state;
   }
+}
+
+bool motion_task_present(const SimSetup& s) { return s.motion.has_value(); }
+std::uint32_t motion_task_divisor(const SimSetup& s) { return s.motion->divisor; }
+
+std::unique_ptr<rt::Task> make_motion_task(TaskParts& p) {
+  return std::make_unique<MotionTask>(*p.setup.motion, p.setup.dt_s, p.setup.rig_links,
+                                      MotionTask::Io{p.data.state, p.data.motion_report, &p.instructor.clock});
 }
 
 }  // namespace hsim::tasks

@@ -1,4 +1,5 @@
 #include "tasks/sas_task.hpp"
+#include "tasks/task_parts.hpp"
 
 namespace hsim::tasks {
 
@@ -77,6 +78,11 @@ void SasTask::step(const rt::TickContext& ctx) noexcept {
   ao.airspeed = o.airspeed;
   ao.series_saturated_steps = st_.series_saturations;
   io_.afcs_pub.publish(ao);
+}
+
+std::unique_ptr<rt::Task> make_sas_task(TaskParts& p) {
+  return std::make_unique<SasTask>(p.setup.afcs, p.setup.afcs_modes, p.trim.stick,
+                                   SasTask::Io{p.data.state, p.data.controls, p.data.afcs});
 }
 
 }  // namespace hsim::tasks

@@ -1,7 +1,5 @@
 #include "tasks/simulation.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -12,6 +10,7 @@
 #include "common/units.hpp"
 #include "mission/ship_relative.hpp"
 #include "rt/time.hpp"
+#include "tasks/task_parts.hpp"
 
 namespace hsim::tasks {
 
@@ -62,39 +61,17 @@ Simulation::Simulation(const SimSetup& setup) : setup_(setup), heli_(setup.aircr
   start_state.body.position_ned_m = start;
   start_state.time_s = 0.0;
 
-  // The tasks, each with the channels it reads and publishes (tasks/data_path.hpp).
+  // The tasks, each made by its row of the schedule with the channels it
+  // reads and publishes (tasks/data_path.hpp).
+  TaskParts parts{setup_, flight::FlightModels{heli_, contact_, *ship_, airwake_.get()}, start_state, pilot_trim_,
+                  data_, instructor_, recorder_, scene_};
+  for (const ScheduleRow& row : kSchedule) {
+    if (task_present(row.id, setup_)) tasks_[static_cast<std::size_t>(row.id)] = row.make(parts);
+  }
+  dynamics_ = dynamic_cast<DynamicsTask*>(task(TaskId::kDynamics));
+  visual_ = dynamic_cast<VisualTask*>(task(TaskId::kVisual));
+  motion_ = dynamic_cast<MotionTask*>(task(TaskId::kMotion));
   DataPath& d = data_;
-  if (setup_.loading) {
-    loading_ = std::make_unique<LoadingTask>(*setup_.loading, setup_.dt_s, setup_.rig_links,
-                                             setup_.afcs.backdriven_sticks, pilot_trim_.stick,
-                                             LoadingTask::Io{d.afcs, d.controls, d.loader_inceptor, d.loading_report});
-  }
-  // The loader's sticks are a pilot's hand on a stick, numbered after the rig's devices.
-  const auto loader_device = static_cast<std::uint8_t>(std::min(setup_.inceptor_sources, hal::kMaxDevices - 1));
-  dynamics_ = std::make_unique<DynamicsTask>(
-      setup_, DynamicsTask::Models{heli_, contact_, *ship_, airwake_.get()}, start_state, pilot_trim_, loader_device,
-      DynamicsTask::Io{d.pilot, d.afcs, setup_.inceptors, loading_ ? &d.loader_inceptor : nullptr, d.controls, d.state,
-                       d.mission, recorder_, &instructor_});
-  sas_ = std::make_unique<SasTask>(setup_.afcs, setup_.afcs_modes, pilot_trim_.stick,
-                                   SasTask::Io{d.state, d.controls, d.afcs});
-  autopilot_ = std::make_unique<AutopilotTask>(setup_.pilot, pilot_trim_, setup_.scenario.autopilot,
-                                               AutopilotTask::Io{d.state, d.pilot});
-  if (!setup_.visual_link.destinations.empty()) {
-    // Budget of the stick-to-display latency: one dynamics step. The HUD's
-    // torque is a fraction of what all engines give at the nominal rotor speed.
-    const auto& e = setup_.aircraft.engines;
-    // A run id a viewer tells runs apart by: the start's monotonic clock and the process.
-    const auto run_id = static_cast<std::uint64_t>(rt::monotonic_now()) ^ (static_cast<std::uint64_t>(::getpid()) << 40);
-    scene_ = visual_scene(setup_, run_id);
-    visual_ = std::make_unique<VisualTask>(setup_.visual_link, setup_.visual_origin,
-                                           static_cast<rt::Nanos>(std::llround(setup_.dt_s * 1e9)),
-                                           std::max(1.0, e.count * e.max_power_W / setup_.aircraft.main_rotor.omega_nominal_radps),
-                                           VisualTask::Io{d.state, &d.visual_latency, &instructor_.clock, &scene_});
-  }
-  if (setup_.motion) {
-    motion_ = std::make_unique<MotionTask>(*setup_.motion, setup_.dt_s, setup_.rig_links,
-                                           MotionTask::Io{d.state, d.motion_report, &instructor_.clock});
-  }
 
   PilotOut po;
   po.stick = pilot_trim_.stick;
@@ -108,18 +85,17 @@ Simulation::Simulation(const SimSetup& setup) : setup_(setup), heli_(setup.aircr
     for (std::size_t i = 0; i < setup_.test_faults.storm_count; ++i) {
       const TaskId id = setup_.test_faults.storms[i].task;
       auto& storm = storms_[static_cast<std::size_t>(id)];
-      if (rt::Task* t = task_of(id); t != nullptr && !storm) storm = std::make_unique<StormTask>(*t, id, setup_.test_faults);
+      if (rt::Task* t = task(id); t != nullptr && !storm) storm = std::make_unique<StormTask>(*t, id, setup_.test_faults);
     }
   }
   // The model tasks besides dynamics hold while frozen and restart at a
   // restart's boundary (tasks/instructor.hpp).
-  const auto gate = [&](TaskId id, Restartable* r) {
-    const auto i = static_cast<std::size_t>(id);
-    rt::Task* t = storms_[i] ? storms_[i].get() : task_of(id);
-    gates_[i] = std::make_unique<FrozenGate>(*t, r, instructor_);
-  };
-  gate(TaskId::kSas, sas_.get());
-  gate(TaskId::kAutopilot, autopilot_.get());
+  for (const ScheduleRow& row : kSchedule) {
+    const auto i = static_cast<std::size_t>(row.id);
+    if (!row.model || row.id == TaskId::kDynamics || !tasks_[i]) continue;
+    rt::Task* t = storms_[i] ? storms_[i].get() : tasks_[i].get();
+    gates_[i] = std::make_unique<FrozenGate>(*t, dynamic_cast<Restartable*>(tasks_[i].get()), instructor_);
+  }
 }
 
 std::string Simulation::offer_sea(double hs_m, double tp_s, double toward_deg, std::uint32_t seq) {
@@ -186,31 +162,14 @@ std::string Simulation::prepare_restart(const RestartRequest& rq, Restart& out) 
   return {};
 }
 
-rt::Task* Simulation::task_of(TaskId id) const noexcept {
-  switch (id) {
-    case TaskId::kDynamics: return dynamics_.get();
-    case TaskId::kSas: return sas_.get();
-    case TaskId::kAutopilot: return autopilot_.get();
-    case TaskId::kVisual: return visual_.get();
-    case TaskId::kMotion: return motion_.get();
-    case TaskId::kLoading: return loading_.get();
-  }
-  return nullptr;
-}
-
 Simulation::~Simulation() { recorder_.stop(); }
 
 std::vector<rt::ScheduledTask> Simulation::schedule() {
   std::vector<rt::ScheduledTask> rows;
   for (const ScheduleRow& row : kSchedule) {
-    rt::ScheduledTask r{row.spec, task_of(row.id)};
+    rt::ScheduledTask r{row.spec, task(row.id)};
     if (r.task == nullptr) continue;  // not configured (row.present)
-    switch (row.id) {
-      case TaskId::kVisual: r.spec.divisor = setup_.visual_divisor; break;
-      case TaskId::kMotion: r.spec.divisor = motion_->divisor(); break;
-      case TaskId::kLoading: r.spec.divisor = loading_->divisor(); break;
-      default: break;
-    }
+    r.spec.divisor = task_divisor(row.id, setup_);
     const auto i = static_cast<std::size_t>(row.id);
     if (storms_[i]) r.task = storms_[i].get();
     if (gates_[i]) r.task = gates_[i].get();

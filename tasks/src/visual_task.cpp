@@ -1,11 +1,14 @@
 #include "tasks/visual_task.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 
 #include "common/units.hpp"
 #include "rt/time.hpp"
 #include "tasks/sim_setup.hpp"
+#include "tasks/task_parts.hpp"
 
 namespace hsim::tasks {
 
@@ -24,7 +27,10 @@ namespace {
 std::array<double, 3> arr(const heli::Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
 void set_sea(hal::VisualSceneSea& out, const ship::SeaParams& p) {
-  out.spectrum = p.hs_m > 0.0 ? (p.spectrum == ship::SpectrumKind::kJonswap ? 0u : 1u) : hal::kSceneSeaCalm;
+  using hal::SceneSpectrum;
+  out.spectrum = !(p.hs_m > 0.0) ? SceneSpectrum::kCalm
+                 : p.spectrum == ship::SpectrumKind::kJonswap ? SceneSpectrum::kJonswap
+                                                             : SceneSpectrum::kPiersonMoskowitz;
   out.n_frequencies = static_cast<std::uint32_t>(p.n_frequencies);
   out.n_directions = static_cast<std::uint32_t>(p.n_directions);
   out.seed = p.seed;
@@ -84,7 +90,7 @@ VisualTask::VisualTask(const hal::VisualLinkConfig& link, const hal::VisualOrigi
     : link_(link), latency_(budget_ns), origin_(origin), max_torque_Nm_(max_torque_Nm), io_(io) {
   if (io_.scene != nullptr) {
     scene_ = *io_.scene;
-    if (scene_.sea.spectrum != hal::kSceneSeaCalm) sea_spectrum_ = scene_.sea.spectrum;
+    if (scene_.sea.spectrum != hal::SceneSpectrum::kCalm) sea_spectrum_ = scene_.sea.spectrum;
     link_.set_scene(scene_);
   }
 }
@@ -145,7 +151,7 @@ void VisualTask::step(const rt::TickContext& ctx) noexcept {
     scene_.sea.hs_m = s.sea.hs_m;
     scene_.sea.tp_s = s.sea.tp_s;
     scene_.sea.toward_deg = s.sea.toward_deg;
-    scene_.sea.spectrum = s.sea.hs_m > 0.0 ? sea_spectrum_ : hal::kSceneSeaCalm;
+    scene_.sea.spectrum = s.sea.hs_m > 0.0 ? sea_spectrum_ : hal::SceneSpectrum::kCalm;
     ++scene_.revision;
     link_.set_scene(scene_);
   }
@@ -176,6 +182,23 @@ void VisualTask::step(const rt::TickContext& ctx) noexcept {
       io_.visual_latency_pub->publish(rp);
     }
   }
+}
+
+bool visual_task_present(const SimSetup& s) { return !s.visual_link.destinations.empty(); }
+std::uint32_t visual_task_divisor(const SimSetup& s) { return s.visual_divisor; }
+
+std::unique_ptr<rt::Task> make_visual_task(TaskParts& p) {
+  const SimSetup& s = p.setup;
+  // Budget of the stick-to-display latency: one dynamics step. The HUD's
+  // torque is a fraction of what all engines give at the nominal rotor speed.
+  const auto& e = s.aircraft.engines;
+  // A run id a viewer tells runs apart by: the start's monotonic clock and the process.
+  const auto run_id = static_cast<std::uint64_t>(rt::monotonic_now()) ^ (static_cast<std::uint64_t>(::getpid()) << 40);
+  p.scene = visual_scene(s, run_id);
+  return std::make_unique<VisualTask>(
+      s.visual_link, s.visual_origin, static_cast<rt::Nanos>(std::llround(s.dt_s * 1e9)),
+      std::max(1.0, e.count * e.max_power_W / s.aircraft.main_rotor.omega_nominal_radps),
+      VisualTask::Io{p.data.state, &p.data.visual_latency, &p.instructor.clock, &p.scene});
 }
 
 }  // namespace hsim::tasks

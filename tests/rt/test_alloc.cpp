@@ -5,6 +5,7 @@
 // 10,100), so start-up and shutdown are outside it. 0 expected.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <vector>
 
 #include "rt/alloc_counter.hpp"
@@ -61,8 +62,13 @@ struct Fixture {
     dyn.log = &ring;
     sas.in = visual.in = autopilot.in = &state;
     visual.drain = &ring;
-    const auto specs = hsim::tasks::flight_task_specs();
-    rows = {{specs[0], &dyn}, {specs[1], &sas}, {specs[2], &visual}, {specs[3], &autopilot}};
+    // The schedule's rows by id, read at compile time (this test links rt/ alone).
+    using hsim::tasks::schedule_row;
+    using hsim::tasks::TaskId;
+    static constexpr std::array<hsim::rt::TaskSpec, 4> kSpecs{
+        schedule_row(TaskId::kDynamics).spec, schedule_row(TaskId::kSas).spec, schedule_row(TaskId::kVisual).spec,
+        schedule_row(TaskId::kAutopilot).spec};
+    rows = {{kSpecs[0], &dyn}, {kSpecs[1], &sas}, {kSpecs[2], &visual}, {kSpecs[3], &autopilot}};
   }
 };
 

@@ -151,38 +151,31 @@ class Arming final : public rt::Task {
   void step(const rt::TickContext& ctx) noexcept override {
     if (ctx.tick == 50) offered_ = sim_.offer_sea(kSeaHs, kSeaTp, 0.0, 15);
     if (ctx.tick == 100) rt::alloc_counter::arm();
-    using K = tasks::IosCommandKind;
-    const auto give = [&](K kind, double a = 0.0, double b = 0.0, double c = 0.0) {
-      tasks::IosCommand cmd;
-      cmd.seq = static_cast<std::uint32_t>(ctx.tick / 500 - 2);
-      cmd.kind = kind;
-      cmd.a = a;
-      cmd.b = b;
-      cmd.c = c;
-      ios_.commands.push(cmd);
+    namespace cmd = tasks::cmd;
+    const auto give = [&](tasks::IosPayload what) {
+      tasks::IosCommand c;
+      c.seq = static_cast<std::uint32_t>(ctx.tick / 500 - 2);
+      c.what = what;
+      ios_.commands.push(c);
     };
-    const auto engine = static_cast<double>(tasks::Failure::kEngine);
-    const auto sas = static_cast<double>(tasks::Failure::kSas);
+    using tasks::Failure;
     switch (ctx.tick) {
-      case 2000: give(K::kFreeze); break;
-      case 3000: give(K::kRun); break;
-      case 4000: give(K::kWind, 270.0, 25.0); break;
-      case 4500: give(K::kShip, 14.0, 10.0); break;
-      case 5000: give(K::kAutopilot, 0.0); break;
-      case 5500: give(K::kAutopilot, 1.0); break;
-      case 6000: give(K::kAfcs, tasks::kAfcsSas | tasks::kAfcsAttitude); break;
-      case 6500: give(K::kFailure, engine, 1.0, 1.0); break;
-      case 7000: give(K::kFailure, engine, 0.0, 1.0); break;
-      case 7500: give(K::kFailure, sas, 1.0); break;
-      case 8000: give(K::kFailure, sas, 0.0); break;
+      case 2000: give(cmd::Freeze{}); break;
+      case 3000: give(cmd::Run{}); break;
+      case 4000: give(cmd::Wind{270.0, 25.0}); break;
+      case 4500: give(cmd::Ship{14.0, 10.0}); break;
+      case 5000: give(cmd::Autopilot{false}); break;
+      case 5500: give(cmd::Autopilot{true}); break;
+      case 6000: give(cmd::Afcs{tasks::kAfcsSas | tasks::kAfcsAttitude}); break;
+      case 6500: give(cmd::Fail{Failure::kEngine, true, 1}); break;
+      case 7000: give(cmd::Fail{Failure::kEngine, false, 1}); break;
+      case 7500: give(cmd::Fail{Failure::kSas, true, 0}); break;
+      case 8000: give(cmd::Fail{Failure::kSas, false, 0}); break;
       case 8500: {
-        tasks::IosCommand cmd;
-        cmd.seq = 15;
-        cmd.kind = K::kSea;
-        cmd.a = kSeaHs;
-        cmd.b = kSeaTp;
-        cmd.d = 2.0;  // s
-        ios_.commands.push(cmd);
+        tasks::IosCommand c;
+        c.seq = 15;
+        c.what = cmd::Sea{kSeaHs, kSeaTp, 0.0, 2.0};  // a 2 s fade
+        ios_.commands.push(c);
         break;
       }
       default: break;

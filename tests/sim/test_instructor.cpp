@@ -103,12 +103,12 @@ class Instructor final : public rt::Task {
   std::vector<At> plan_;
 };
 
-tasks::IosCommand command(tasks::IosCommandKind k, std::uint32_t seq, double a = 0.0, double b = 0.0) {
+namespace cmd = tasks::cmd;
+
+tasks::IosCommand command(std::uint32_t seq, tasks::IosPayload what) {
   tasks::IosCommand c;
-  c.kind = k;
   c.seq = seq;
-  c.a = a;
-  c.b = b;
+  c.what = what;
   return c;
 }
 
@@ -119,7 +119,7 @@ TEST(SimulationFreeze, AFrozenAndResumedRunIsTheUnfrozenRunWithAPause) {
   // bit: every model task held and resumed on its phase.
   const tasks::SimSetup s = test::default_setup();
   tasks::Simulation frozen(s);
-  Instructor ios(frozen, {{2000, command(tasks::IosCommandKind::kFreeze, 1)}, {6000, command(tasks::IosCommandKind::kRun, 2)}});
+  Instructor ios(frozen, {{2000, command(1, cmd::Freeze{})}, {6000, command(2, cmd::Run{})}});
   test::run_schedule(frozen, 10000, &ios);
   tasks::Simulation plain(s);
   test::run_schedule(plain, 6000);
@@ -148,12 +148,12 @@ TEST(SimulationFreeze, AFrozenAndResumedRunIsTheUnfrozenRunWithAPause) {
   // Both commands are on record, with the boundary each acts from.
   tasks::IosApplied r;
   ASSERT_TRUE(frozen.instructor().applied.pop(r));
-  EXPECT_EQ(r.command.kind, tasks::IosCommandKind::kFreeze);
+  EXPECT_EQ(r.command.kind(), tasks::IosCommandKind::kFreeze);
   EXPECT_EQ(r.tick, 2000u);
   EXPECT_EQ(r.effective_tick, 2016u);
   EXPECT_DOUBLE_EQ(r.t_s, 2000 * dt);
   ASSERT_TRUE(frozen.instructor().applied.pop(r));
-  EXPECT_EQ(r.command.kind, tasks::IosCommandKind::kRun);
+  EXPECT_EQ(r.command.kind(), tasks::IosCommandKind::kRun);
   EXPECT_EQ(r.effective_tick, 6016u);
   EXPECT_DOUBLE_EQ(r.t_s, 2016 * dt) << "applied while frozen: the simulated time stands at the boundary";
   EXPECT_FALSE(frozen.instructor().applied.pop(r));
@@ -178,7 +178,7 @@ TEST(SimulationFreeze, TheMotionPlatformParksOnFreezeAndEngagesAgainOnRun) {
       states.push_back(m.state);
     }
   };
-  Instructor ios(sim, {{4000, command(tasks::IosCommandKind::kFreeze, 1)}, {8000, command(tasks::IosCommandKind::kRun, 2)}});
+  Instructor ios(sim, {{4000, command(1, cmd::Freeze{})}, {8000, command(2, cmd::Run{})}});
   Watch w(ios, sim);
   test::run_schedule(sim, 15000, &w);
   using motion::SafetyState;
@@ -208,7 +208,7 @@ TEST(SimulationWind, AnInstructorsWindIsReachedAtOneMetrePerSecondPerSecond) {
       w.emplace_back(ios.last_.wind_ned_mps[0], ios.last_.wind_ned_mps[1], ios.last_.wind_ned_mps[2]);
     }
   };
-  Instructor ios(sim, {{1000, command(tasks::IosCommandKind::kWind, 1, 90.0, 30.0)}});
+  Instructor ios(sim, {{1000, command(1, cmd::Wind{90.0, 30.0})}});
   Winds w(ios, sim);
   test::run_schedule(sim, 12000, &w);
   const frames::Vec3 before = mission::wind_ned_mps(s.scenario.wind_from_deg, s.scenario.wind_speed_kt);
@@ -236,7 +236,7 @@ void queue_restart(tasks::Simulation& sim, const tasks::Simulation::RestartReque
   ASSERT_EQ(err, "");
   r.seq = seq;
   sim.instructor().restart.publish(r);
-  sim.instructor().commands.push(command(tasks::IosCommandKind::kRestart, seq));
+  sim.instructor().commands.push(command(seq, cmd::Restart{}));
 }
 
 TEST(SimulationRestart, ARepositionPutsTheAircraftHoveringOverThePointAndThePilotFliesOn) {
@@ -287,9 +287,9 @@ TEST(SimulationRestart, AResetWhileFrozenShowsTheStartAndFliesFromItOnRun) {
   tasks::Simulation::RestartRequest rq;
   rq.to_start = true;
   Hooked h(sim, [&](std::uint64_t k) {
-    if (k == 2000) sim.instructor().commands.push(command(tasks::IosCommandKind::kFreeze, 1));
+    if (k == 2000) sim.instructor().commands.push(command(1, cmd::Freeze{}));
     if (k == 3000) queue_restart(sim, rq, 2);
-    if (k == 4000) sim.instructor().commands.push(command(tasks::IosCommandKind::kRun, 3));
+    if (k == 4000) sim.instructor().commands.push(command(3, cmd::Run{}));
   });
   test::run_schedule(sim, 6000, &h);
   const tasks::SimState& frozen_moved = h.states[3100];
@@ -325,10 +325,10 @@ TEST(SimulationInstructor, ShipAutopilotAndAfcsCommandsReachTheirTasks) {
   const double heading0 = setup.scenario.ship_heading_deg;
   Hooked h(sim, [&](std::uint64_t k) {
     auto& q = sim.instructor().commands;
-    if (k == 100) q.push(command(tasks::IosCommandKind::kShip, 1, 18.0, std::fmod(heading0 + 30.0, 360.0)));
-    if (k == 1000) q.push(command(tasks::IosCommandKind::kAutopilot, 2, 0.0));
-    if (k == 3000) q.push(command(tasks::IosCommandKind::kAutopilot, 3, 1.0));
-    if (k == 5000) q.push(command(tasks::IosCommandKind::kAfcs, 4, tasks::kAfcsSas | tasks::kAfcsAttitude));
+    if (k == 100) q.push(command(1, cmd::Ship{18.0, std::fmod(heading0 + 30.0, 360.0)}));
+    if (k == 1000) q.push(command(2, cmd::Autopilot{false}));
+    if (k == 3000) q.push(command(3, cmd::Autopilot{true}));
+    if (k == 5000) q.push(command(4, cmd::Afcs{tasks::kAfcsSas | tasks::kAfcsAttitude}));
   });
   test::run_schedule(sim, 30000, &h);
   EXPECT_TRUE(h.states[999].autopilot_engaged);
@@ -361,9 +361,7 @@ TEST(SimulationSea, AnInstructorsSeaFadesInOneChangeAtATime) {
   Hooked h(sim, [&](std::uint64_t k) {
     if (k == 1000) {
       ASSERT_EQ(sim.offer_sea(ss7.hs_m, ss7.tp_s, setup.sea.toward_deg, 1), "");
-      tasks::IosCommand c = command(tasks::IosCommandKind::kSea, 1, ss7.hs_m, ss7.tp_s);
-      c.c = setup.sea.toward_deg;
-      c.d = 10.0;
+      tasks::IosCommand c = command(1, cmd::Sea{ss7.hs_m, ss7.tp_s, setup.sea.toward_deg, 10.0});
       sim.instructor().commands.push(c);
     }
     if (k == 2000) refused = sim.offer_sea(1.0, 8.0, 0.0, 2);
@@ -398,7 +396,7 @@ TEST(SimulationSea, AnInstructorsSeaFadesInOneChangeAtATime) {
   EXPECT_LT(worst_v, 1e-3) << "the deck never jumps";
   tasks::IosApplied r;
   ASSERT_TRUE(sim.instructor().applied.pop(r));
-  EXPECT_EQ(r.command.kind, tasks::IosCommandKind::kSea);
+  EXPECT_EQ(r.command.kind(), tasks::IosCommandKind::kSea);
   EXPECT_TRUE(r.changed);
   EXPECT_EQ(r.tick, 1000u);
 }
@@ -408,25 +406,10 @@ TEST(SimulationInstructor, AFrozenInceptorAxisHoldsAndAFailedEngineIsFlownWithou
   tasks::Simulation sim(setup);
   Hooked h(sim, [&](std::uint64_t k) {
     auto& q = sim.instructor().commands;
-    tasks::IosCommand c = command(tasks::IosCommandKind::kFailure, static_cast<std::uint32_t>(k / 1000));
-    if (k == 1000) {
-      c.a = static_cast<double>(tasks::Failure::kInceptor);
-      c.b = 1.0;
-      c.c = 2.0;  // collective
-      q.push(c);
-    }
-    if (k == 3000) {
-      c.a = static_cast<double>(tasks::Failure::kInceptor);
-      c.b = 0.0;
-      c.c = 2.0;
-      q.push(c);
-    }
-    if (k == 4000) {
-      c.a = static_cast<double>(tasks::Failure::kEngine);
-      c.b = 1.0;
-      c.c = 2.0;  // engine 2
-      q.push(c);
-    }
+    const auto seq = static_cast<std::uint32_t>(k / 1000);
+    if (k == 1000) q.push(command(seq, cmd::Fail{tasks::Failure::kInceptor, true, 2}));   // collective
+    if (k == 3000) q.push(command(seq, cmd::Fail{tasks::Failure::kInceptor, false, 2}));
+    if (k == 4000) q.push(command(seq, cmd::Fail{tasks::Failure::kEngine, true, 2}));     // engine 2
   });
   test::run_schedule(sim, 6000, &h);
   for (std::size_t k = 1001; k < 3000; ++k) ASSERT_EQ(h.states[k].pilot_stick[2], h.states[1001].pilot_stick[2]) << k;

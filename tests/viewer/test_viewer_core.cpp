@@ -232,7 +232,7 @@ TEST(ViewerSea, TheDefaultSeaStateFiveDrawsMostOfItsVariance) {
   s.set(p);
   EXPECT_EQ(s.size(), 256u);
   EXPECT_GT(s.variance_fraction(), 0.80);
-  p.spectrum = hal::kSceneSeaCalm;
+  p.spectrum = hal::SceneSpectrum::kCalm;
   s.set(p);
   EXPECT_TRUE(s.calm());
   EXPECT_EQ(s.elevation_m(1, 2, 3), 0.0);

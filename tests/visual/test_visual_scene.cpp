@@ -29,7 +29,7 @@ VisualScene sample_scene() {
   s.origin_longitude_rad = 0.2;
   s.origin_altitude_m = 1.5;
   s.max_torque_fraction = 1.1;
-  s.sea = {0, 100, 24, 42, 3.25, 9.7, 3.3, 210.0, 1.0, 0.5, 5.0};
+  s.sea = {SceneSpectrum::kJonswap, 100, 24, 42, 3.25, 9.7, 3.3, 210.0, 1.0, 0.5, 5.0};
   s.ship = {135.0, 19.7, 5.0, {-55.0, 0.0, -6.0}, -12.0, 10.0, 8.5};
   s.heli.rotor_clockwise = true;
   s.heli.blade_count = 5;
@@ -131,7 +131,7 @@ TEST(VisualScene, ForeignAndDamagedDatagramsAreRefusedWithTheirReason) {
   b[24 + 47] = std::byte{'x'};  // scenario name without its NUL
   EXPECT_EQ(decode_hsim_scene(b, d), SceneDecodeStatus::kBadValue);
   VisualScene s = sample_scene();
-  s.sea.spectrum = 7;
+  s.sea.spectrum = static_cast<SceneSpectrum>(7);
   EXPECT_EQ(decode_hsim_scene(encoded(s), d), SceneDecodeStatus::kBadValue);
   s = sample_scene();
   s.heli.blade_count = 9;

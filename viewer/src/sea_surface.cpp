@@ -9,7 +9,8 @@ namespace hsim::viewer {
 
 ship::SeaParams sea_params(const hal::VisualSceneSea& s) noexcept {
   ship::SeaParams p;
-  p.spectrum = s.spectrum == 1 ? ship::SpectrumKind::kPiersonMoskowitz : ship::SpectrumKind::kJonswap;
+  p.spectrum = s.spectrum == hal::SceneSpectrum::kPiersonMoskowitz ? ship::SpectrumKind::kPiersonMoskowitz
+                                                                   : ship::SpectrumKind::kJonswap;
   p.hs_m = s.hs_m;
   p.tp_s = s.tp_s;
   p.gamma = s.gamma;
@@ -27,7 +28,7 @@ void SeaSurface::set(const hal::VisualSceneSea& s, std::size_t components) {
   idx_.clear();
   fraction_ = 1.0;
   sea_ = ship::Sea();
-  if (s.spectrum == hal::kSceneSeaCalm || !(s.hs_m > 0.0)) return;
+  if (s.spectrum == hal::SceneSpectrum::kCalm || !(s.hs_m > 0.0)) return;
   const ship::SeaParams p = sea_params(s);
   if (p.validate()) return;  // a sea the ship model would refuse: drawn calm
   sea_ = ship::Sea(p);

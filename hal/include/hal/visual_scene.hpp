@@ -18,10 +18,16 @@ namespace hsim::hal {
 
 inline constexpr std::size_t kSceneNameBytes = 48;  // NUL-padded UTF-8
 
-// The sea as ship::SeaParams gives it. spectrum: 0 JONSWAP, 1 Pierson-Moskowitz,
-// 2 calm (no waves: the other fields are then 0).
+// The sea's spectrum as the datagram carries it (a u32 at offset 200).
+enum class SceneSpectrum : std::uint32_t {
+  kJonswap = 0,
+  kPiersonMoskowitz = 1,
+  kCalm = 2,  // no waves: the other fields are then 0
+};
+
+// The sea as ship::SeaParams gives it.
 struct VisualSceneSea {
-  std::uint32_t spectrum = 2;
+  SceneSpectrum spectrum = SceneSpectrum::kCalm;
   std::uint32_t n_frequencies = 0;
   std::uint32_t n_directions = 0;
   std::uint64_t seed = 0;
@@ -33,7 +39,6 @@ struct VisualSceneSea {
   double omega_min_over_peak = 0.0;
   double omega_max_over_peak = 0.0;
 };
-inline constexpr std::uint32_t kSceneSeaCalm = 2;
 
 struct VisualSceneShip {
   double length_pp_m = 0.0;      // length between perpendiculars, about the reference point

@@ -19,7 +19,10 @@
 
 namespace hsim::rt {
 
+enum class ClockKind : std::uint8_t { kReal, kVirtual };
+
 struct TickContext {
+  ClockKind clock = ClockKind::kVirtual;  // which clock runs this release (real: timestamps mean wall time)
   std::uint64_t tick = 0;        // base tick index of this release (offset + k * divisor)
   std::uint64_t release = 0;     // this task's release index k
   Nanos release_time_ns = 0;     // intended release instant (CLOCK_MONOTONIC; virtual: tick * dt)
@@ -41,8 +44,6 @@ struct ScheduledTask {
   TaskSpec spec;
   Task* task = nullptr;
 };
-
-enum class ClockKind : std::uint8_t { kReal, kVirtual };
 
 // How a job's CPU time is taken. kThreadCpu: CLOCK_THREAD_CPUTIME_ID around
 // the step (exact, but a system call: about 0.1-0.3 us on bare metal, 2 us

@@ -13,25 +13,16 @@
 //
 // `inceptors` is the app's (the rig's I/O thread owns it; SimSetup::inceptors);
 // every other channel is a member of DataPath. The time history leaves the
-// dynamics task through a ring (tasks/history.hpp), not a channel.
-//
-//   channel          publisher                    readers                          rate
-//   pilot            autopilot                    dynamics (control selection)     every 8 ticks
-//   inceptors        the rig's I/O thread (app/)  dynamics (control selection)     as the devices report
-//   loader_inceptor  loading                      dynamics (control selection)     the loading task's
-//   controls         dynamics (control selection) sas, loading                     every tick
-//   afcs             sas                          dynamics (mix), loading          every 2 ticks
-//   state            dynamics                     sas, autopilot, visual, motion,  every tick
-//                                                 app (status line, report)
-//   mission          dynamics (mission judge)     app                              every 8 ticks, and at the end
-//   motion_report    motion                       app                              the motion task's
-//   loading_report   loading                      app                              the loading task's
-//   visual_latency   visual                       app (the IOS's page)             every frame
+// dynamics task through a ring (tasks/history.hpp), not a channel. kChannels
+// below lists every channel and ring with its producer, consumers and rate:
+// the one source of the table in docs/architecture.md (a test compares them).
 //
 // Control selection runs inside the dynamics job, not as a task of its own,
 // so that the stick-to-display path (dynamics step + visual send) has no
 // extra wake-up; it is still one component (mission::ControlSelector) with
 // one output channel.
+#include <array>
+
 #include "hal/inceptor_sample.hpp"
 #include "rt/latest.hpp"
 #include "tasks/messages.hpp"
@@ -49,5 +40,32 @@ struct DataPath {
   rt::Latest<LoadingReport> loading_report;
   rt::Latest<VisualLatencyReport> visual_latency;
 };
+
+// Every channel between the tasks and the app, and the instructor's rings.
+struct ChannelInfo {
+  const char* name;
+  const char* payload;
+  const char* producer;
+  const char* consumers;
+  const char* rate;
+};
+// clang-format off
+inline constexpr std::array kChannels = std::to_array<ChannelInfo>({
+    {"pilot", "PilotOut", "autopilot", "dynamics (control selection)", "every 8 ticks (20.8 ms)"},
+    {"inceptors", "hal::InceptorSample", "the rig's I/O thread (app/inceptor_run)", "dynamics (control selection)", "as the devices report"},
+    {"loader_inceptor", "hal::InceptorSample", "loading", "dynamics (control selection)", "the loading task's (default every 2 ticks)"},
+    {"controls", "ControlsOut", "dynamics (control selection)", "sas, loading", "every tick"},
+    {"afcs", "AfcsOut", "sas", "dynamics (mix), loading", "every 2 ticks"},
+    {"state", "SimState", "dynamics", "sas, autopilot, visual, motion, app", "every tick (2.6 ms)"},
+    {"mission", "MissionStatus", "dynamics (mission judge)", "app", "every 8 ticks and at the end"},
+    {"motion_report", "MotionReport", "motion", "app", "the motion task's"},
+    {"loading_report", "LoadingReport", "loading", "app", "the loading task's"},
+    {"visual_latency", "VisualLatencyReport", "visual", "app (the IOS's page)", "every frame"},
+    {"instructor.commands (ring)", "IosCommand", "the IOS's HTTP threads, one at a time (app/ios)", "dynamics, at the start of its step", "as the instructor acts"},
+    {"instructor.applied (ring)", "IosApplied", "dynamics", "app (events.jsonl, summary.json)", "per command"},
+    {"instructor.restart", "Restart", "the IOS (trimmed off the periodic path)", "dynamics, sas, autopilot at the restart's boundary", "per reset or reposition"},
+    {"SimClock plan", "freeze, run and restart boundaries", "dynamics", "dynamics, sas, autopilot (`FrozenGate`), motion, app", "per command"},
+});
+// clang-format on
 
 }  // namespace hsim::tasks

@@ -22,106 +22,29 @@
 
 #include <type_traits>
 
-#include "afcs/afcs.hpp"
-#include "heli/model.hpp"
-#include "pilot/pilot.hpp"
+#include "flight/commands.hpp"
 #include "rt/executive.hpp"
 #include "rt/latest.hpp"
 #include "rt/ring.hpp"
+#include "tasks/schedule.hpp"
 #include "ship/ship_model.hpp"
 
 namespace hsim::tasks {
 
-enum class IosCommandKind : std::uint8_t {
-  kFreeze,
-  kRun,
-  kWind,        // a = direction the wind blows from, deg true; b = speed, kt
-  kRestart,     // reset or reposition: the aircraft at the start prepared in InstructorLink::restart (seq)
-  kShip,        // a = speed, kt; b = heading, deg true: the ship's autopilot steers to them
-  kAutopilot,   // a = 1: the automatic pilot flies; 0: it drops out (the cockpit's inceptors fly)
-  kAfcs,        // a = the AFCS modes (bits of AfcsBits): what the AFCS computer engages
-  kFailure,     // a = Failure, b = 1 to fail, 0 to clear; c = the engine (1..) or the axis (0..3)
-  kSea,         // a = Hs, m; b = Tp, s; c = toward, deg true; d = fade, s: the sea prepared in InstructorLink::sea (seq)
-};
-const char* to_string(IosCommandKind k) noexcept;
-
-// The AFCS modes as bits (kAfcs); bit 7 says "the IOS sets the modes".
-enum AfcsBits : std::uint32_t {
-  kAfcsSas = 1U << 0,
-  kAfcsAttitude = 1U << 1,
-  kAfcsAltitude = 1U << 2,
-  kAfcsRadarAltitude = 1U << 3,
-  kAfcsHeading = 1U << 4,
-  kAfcsAirspeed = 1U << 5,
-  kAfcsSetByIos = 1U << 7,
-};
-// Each mode's bit, its name (as the IOS's page, its commands and the event
-// log say it) and its flag in afcs::ModeRequest.
-struct AfcsModeName {
-  std::uint32_t bit;
-  const char* name;
-  bool afcs::ModeRequest::*mode;
-};
-inline constexpr std::array<AfcsModeName, 6> kAfcsModeNames{{{kAfcsSas, "sas", &afcs::ModeRequest::sas},
-                                                            {kAfcsAttitude, "attitude", &afcs::ModeRequest::attitude_hold},
-                                                            {kAfcsAltitude, "altitude", &afcs::ModeRequest::altitude_hold},
-                                                            {kAfcsRadarAltitude, "radar_altitude", &afcs::ModeRequest::altitude_radar},
-                                                            {kAfcsHeading, "heading", &afcs::ModeRequest::heading_hold},
-                                                            {kAfcsAirspeed, "airspeed", &afcs::ModeRequest::airspeed_hold}}};
-
-enum class Failure : std::uint8_t {
-  kEngine,          // one engine (c = 1..count): no torque, it runs down
-  kAllEngines,      // every engine: the rotor speed decays unless the collective goes down (autorotation)
-  kSas,             // the AFCS computer fails: no SAS, no holds, whatever the modes say
-  kTailRotorDrive,  // the tail-rotor drive shaft: no tail-rotor thrust or torque
-  kInceptor,        // an inceptor axis (c = 0 cyclic fwd, 1 cyclic right, 2 collective, 3 pedals) holds where it was
-  kCount,
-};
-const char* to_string(Failure f) noexcept;
-
-// The failures in force (the dynamics task's; SimState and ControlsOut carry them).
-struct FailureState {
-  std::uint32_t engines = 0;   // bit i: engine i+1 failed
-  bool sas = false;
-  bool tail_rotor_drive = false;
-  std::uint8_t inceptor_axes = 0;  // bit a: axis a held
-  bool any() const noexcept { return engines != 0 || sas || tail_rotor_drive || inceptor_axes != 0; }
-};
-
-struct IosCommand {
-  std::uint32_t seq = 0;  // the IOS's number, from 1
-  IosCommandKind kind = IosCommandKind::kFreeze;
-  double a = 0.0;
-  double b = 0.0;
-  double c = 0.0;
-  double d = 0.0;
-};
-
-// A command as the dynamics task applied it.
-struct IosApplied {
-  IosCommand command;
-  double t_s = 0.0;                 // simulated time when applied
-  std::uint64_t tick = 0;           // executive tick when applied
-  std::uint64_t effective_tick = 0; // executive tick from which it acts (a freeze's, a run's or a restart's boundary)
-  bool changed = true;              // false: nothing to do (a freeze while frozen)
-};
-
-// A reset or a reposition, prepared off the periodic path (the trim is
-// computed by the IOS's thread) and applied by every model task at the
-// restart's boundary (SimClock::plan_restart).
-struct Restart {
-  std::uint32_t seq = 0;            // the command that carries it
-  // The trimmed state (plain arrays: the channel copies bytes); its position
-  // is placed relative to the deck when applied.
-  std::array<double, 3> velocity_ned_mps{};
-  std::array<double, 4> q_world_body{1.0, 0.0, 0.0, 0.0};  // w, x, y, z
-  std::array<double, 3> omega_body_radps{};
-  heli::RotorState rotor;
-  pilot::Trim trim;                 // the automatic pilot's and the AFCS's new trim
-  double rel_x_m = 0.0, rel_y_m = 0.0;  // from the landing spot, ship axes (x forward, y starboard)
-  double height_m = 0.0;            // of the lowest wheel over the deck
-};
-static_assert(std::is_trivially_copyable_v<Restart>);
+// The commands and what they carry are the flight's (flight/commands.hpp).
+using flight::AfcsBits;
+using flight::AfcsModeName;
+using flight::Failure;
+using flight::FailureState;
+using flight::IosApplied;
+using flight::IosCommand;
+using flight::IosCommandKind;
+using flight::IosPayload;
+using flight::kAfcsModeNames;
+using flight::Restart;
+using flight::to_string;
+namespace cmd = flight::cmd;
+using enum flight::AfcsBits;
 
 // A model task that starts again from a Restart.
 class Restartable {
@@ -132,7 +55,7 @@ class Restartable {
 
 class SimClock {
  public:
-  static constexpr std::uint64_t kPhase = 8;  // lcm of the divisors of dynamics (1), sas (2), autopilot (8)
+  static constexpr std::uint64_t kPhase = kModelPhase;  // lcm of the model tasks' divisors (tasks/schedule.hpp)
   static constexpr std::uint64_t kLead = 16;  // ticks between the decision and the boundary, at least
 
   struct Phase {

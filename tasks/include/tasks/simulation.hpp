@@ -46,6 +46,8 @@ class Simulation {
 
   // Lets the dynamics task stop the run when the mission is over.
   void attach(rt::Executive* ex) noexcept { dynamics_->stop_when_finished(ex); }
+  // The task of a row (null when the setup leaves it out).
+  rt::Task* task(TaskId id) const noexcept { return tasks_[static_cast<std::size_t>(id)].get(); }
   // Starts recording the time history into `csv_path` (non-RT writer thread).
   std::string start_recording(const std::string& csv_path) { return recorder_.start(csv_path); }
   void stop_recording() { recorder_.stop(); }
@@ -60,9 +62,11 @@ class Simulation {
   const rt::Latest<SimState>& state() const noexcept { return data_.state; }
   MissionStatus mission() const noexcept;
   // The stick-to-socket latency so far (any thread); null without a visual task.
-  const rt::Latest<VisualLatencyReport>* visual_latency() const noexcept { return visual_ ? &data_.visual_latency : nullptr; }
+  const rt::Latest<VisualLatencyReport>* visual_latency() const noexcept {
+    return visual_ != nullptr ? &data_.visual_latency : nullptr;
+  }
   // The visual task (read after the run); null when it is off.
-  const VisualTask* visual() const noexcept { return visual_.get(); }
+  const VisualTask* visual() const noexcept { return visual_; }
   // Input age at the dynamics task (real clock, with inceptors; else null).
   const hal::InputAgeMeter* input_age() const noexcept { return dynamics_->input_age(); }
   double sim_time_of(std::int64_t monotonic_ns) const noexcept { return dynamics_->sim_time_of(monotonic_ns); }
@@ -88,10 +92,14 @@ class Simulation {
   std::string offer_sea(double hs_m, double tp_s, double toward_deg, std::uint32_t seq);
   const SimSetup& setup() const noexcept { return setup_; }
   // Motion and loading channels; null when the task is not configured.
-  const rt::Latest<MotionReport>* motion_report() const noexcept { return motion_ ? &data_.motion_report : nullptr; }
-  const rt::Latest<LoadingReport>* loading_report() const noexcept { return loading_ ? &data_.loading_report : nullptr; }
+  const rt::Latest<MotionReport>* motion_report() const noexcept {
+    return motion_ != nullptr ? &data_.motion_report : nullptr;
+  }
+  const rt::Latest<LoadingReport>* loading_report() const noexcept {
+    return task(TaskId::kLoading) != nullptr ? &data_.loading_report : nullptr;
+  }
   const rt::Latest<hal::InceptorSample>* loader_inceptor() const noexcept {
-    return loading_ ? &data_.loader_inceptor : nullptr;
+    return task(TaskId::kLoading) != nullptr ? &data_.loader_inceptor : nullptr;
   }
   // After the executive has stopped (end of run, Ctrl-C, SIGTERM): runs the
   // motion drive on the real clock with a quit request until the platform is
@@ -105,8 +113,6 @@ class Simulation {
   }
 
  private:
-  rt::Task* task_of(TaskId id) const noexcept;
-
   SimSetup setup_;
   heli::Model heli_;
   heli::TrimResult trim_;
@@ -122,17 +128,18 @@ class Simulation {
   InstructorLink instructor_;
   std::uint32_t sea_changes_ = 0;  // seas offered (offer_sea)
   HistoryRecorder recorder_;
-  std::unique_ptr<DynamicsTask> dynamics_;
-  std::unique_ptr<SasTask> sas_;
-  std::unique_ptr<AutopilotTask> autopilot_;
   hal::VisualScene scene_{};  // what the visual task describes to a viewer
-  std::unique_ptr<VisualTask> visual_;
-  std::unique_ptr<MotionTask> motion_;
-  std::unique_ptr<LoadingTask> loading_;
+  // Each row's task (tasks/schedule.hpp: made by the row's `make`), by id;
+  // null where the setup leaves the row out.
+  std::array<std::unique_ptr<rt::Task>, kTaskCount> tasks_{};
+  // The tasks the simulation itself asks things of.
+  DynamicsTask* dynamics_ = nullptr;
+  VisualTask* visual_ = nullptr;
+  MotionTask* motion_ = nullptr;
   // A test build's overrun storms (tasks/test_faults.hpp), by task id.
   std::array<std::unique_ptr<StormTask>, kTaskCount> storms_{};
   // The model tasks other than dynamics (which reads the clock itself), held
-  // while frozen: by task id.
+  // while frozen (the schedule's `model` column): by task id.
   std::array<std::unique_ptr<FrozenGate>, kTaskCount> gates_{};
 };
 

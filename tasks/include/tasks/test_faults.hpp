@@ -17,16 +17,13 @@
 #include <string>
 #include <string_view>
 
+#include "flight/test_hooks.hpp"
 #include "rt/executive.hpp"
 #include "tasks/schedule.hpp"
 
-#ifndef HSIM_TEST_HOOKS
-#define HSIM_TEST_HOOKS 0
-#endif
-
 namespace hsim::tasks {
 
-inline constexpr bool kTestHooks = HSIM_TEST_HOOKS != 0;
+using flight::kTestHooks;
 
 struct OverrunStorm {
   TaskId task = TaskId::kDynamics;

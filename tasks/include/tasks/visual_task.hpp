@@ -69,7 +69,7 @@ class VisualTask final : public rt::Task {
   std::size_t violation_count_ = 0;
   std::uint64_t seq_ = 0;
   hal::VisualScene scene_{};
-  std::uint32_t sea_spectrum_ = 0;  // of a sea with waves (the scenario's; JONSWAP if it was calm)
+  hal::SceneSpectrum sea_spectrum_ = hal::SceneSpectrum::kJonswap;  // of a sea with waves (the scenario's; JONSWAP if it was calm)
   VisualLatencyReport report_{};
   std::int64_t last_measured_end_ns_ = 0;  // the dynamics step of the newest frame measured
 };
