@@ -22,9 +22,9 @@
 #include "commands.hpp"
 #include "config/rig_config.hpp"
 #include "config/toml_reader.hpp"
-#include "hal/evdev_source.hpp"
-#include "hal/hidraw_source.hpp"
-#include "hal/inceptor_io_thread.hpp"
+#include "hal/inceptors/evdev_source.hpp"
+#include "hal/inceptors/hidraw_source.hpp"
+#include "hal/inceptors/inceptor_io_thread.hpp"
 
 namespace hsim::app {
 namespace {

@@ -9,8 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "hal/inceptor_hub.hpp"
-#include "hal/inceptor_io_thread.hpp"
+#include "hal/inceptors/inceptor_hub.hpp"
+#include "hal/inceptors/inceptor_io_thread.hpp"
 #include "tasks/simulation.hpp"
 
 namespace hsim::app {

@@ -6,8 +6,8 @@
 
 #include <fmt/format.h>
 
-#include "hal/loading_protocol.hpp"
-#include "hal/motion_frame.hpp"
+#include "hal/loading/loading_protocol.hpp"
+#include "hal/motion/motion_frame.hpp"
 #include "motion/safety.hpp"
 #include "pilot/pilot.hpp"
 #include "rt/report.hpp"

@@ -7,8 +7,8 @@
 #include "common/units.hpp"
 #include "config/scenario_config.hpp"
 #include "config/visual_config.hpp"
-#include "hal/visual_geodesy.hpp"
-#include "hal/visual_link.hpp"
+#include "hal/visual/visual_geodesy.hpp"
+#include "hal/visual/visual_link.hpp"
 #include "tasks/sim_setup.hpp"
 
 namespace hsim::app {

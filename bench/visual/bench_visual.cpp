@@ -5,9 +5,9 @@
 // costs no more than the present-receiver send.
 #include <benchmark/benchmark.h>
 
-#include "hal/visual_codec.hpp"
-#include "hal/visual_geodesy.hpp"
-#include "hal/visual_link.hpp"
+#include "hal/visual/visual_codec.hpp"
+#include "hal/visual/visual_geodesy.hpp"
+#include "hal/visual/visual_link.hpp"
 #include "udp_receiver.hpp"
 
 namespace {

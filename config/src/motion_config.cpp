@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "common/units.hpp"
-#include "hal/udp_peer_rule.hpp"
+#include "hal/net/udp_peer_rule.hpp"
 #include "motion/stewart.hpp"
 
 namespace hsim::config {

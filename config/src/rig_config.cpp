@@ -9,8 +9,8 @@
 
 #include "config/executive_config.hpp"
 #include "config/toml_reader.hpp"
-#include "hal/rig_names.hpp"
-#include "hal/udp_peer_rule.hpp"
+#include "hal/inceptors/rig_names.hpp"
+#include "hal/net/udp_peer_rule.hpp"
 
 namespace hsim::config {
 

@@ -9,10 +9,11 @@ bin="$work/fuzz_$name"
 hal="$src/hal/src"
 # The hal decoder sources every target links, compiled once per work directory (the fuzz tests
 # run in parallel: under a lock) and again only when a source or a header is newer.
-common=("$hal/can_decoder.cpp" "$hal/inceptor_calibration.cpp" "$hal/inceptor_rig.cpp" "$hal/inceptor_sample.cpp"
-        "$hal/udp_inceptor_datagram.cpp" "$hal/hidraw_descriptor.cpp" "$hal/hidraw_source.cpp"
-        "$hal/evdev_decoder.cpp" "$hal/loading_protocol.cpp" "$hal/motion_frame.cpp" "$hal/visual_hsim.cpp"
-        "$hal/visual_fgnetfdm.cpp" "$hal/visual_geodesy.cpp" "$hal/visual_scene.cpp")
+common=("$hal/inceptors/can_decoder.cpp" "$hal/inceptors/inceptor_calibration.cpp" "$hal/inceptors/inceptor_rig.cpp"
+        "$hal/inceptors/inceptor_sample.cpp" "$hal/inceptors/udp_inceptor_datagram.cpp"
+        "$hal/inceptors/hidraw_descriptor.cpp" "$hal/inceptors/hidraw_source.cpp" "$hal/inceptors/evdev_decoder.cpp"
+        "$hal/loading/loading_protocol.cpp" "$hal/motion/motion_frame.cpp" "$hal/visual/visual_hsim.cpp"
+        "$hal/visual/visual_fgnetfdm.cpp" "$hal/visual/visual_geodesy.cpp" "$hal/visual/visual_scene.cpp")
 sources=("$src/tests/hal/fuzz/fuzz_$name.cpp")
 includes=(-I"$src/hal/include" -I"$src/rt/include")
 flags=(-std=c++20 -O1 -g -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined)
@@ -33,7 +34,7 @@ case "$name" in
 esac
 newest_header=0
 # (this script counts as a header: it holds the flags)
-for f in "$src"/hal/include/hal/*.hpp "$src"/rt/include/rt/*.hpp "$src"/config/include/config/*.hpp \
+for f in "$src"/hal/include/hal/*/*.hpp "$src"/rt/include/rt/*.hpp "$src"/config/include/config/*.hpp \
          "$src"/viewer/include/viewer/*.hpp "$0"; do
   t=$(stat -c %Y "$f"); ((t > newest_header)) && newest_header=$t
 done

@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "hal/inceptor_calibration.hpp"
+#include "hal/inceptors/inceptor_calibration.hpp"
 
 namespace hsim::hal {
 namespace {

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-#include "hal/can_decoder.hpp"
+#include "hal/inceptors/can_decoder.hpp"
 
 namespace hsim::hal {
 namespace {

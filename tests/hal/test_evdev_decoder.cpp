@@ -2,7 +2,7 @@
 
 #include <sstream>
 
-#include "hal/evdev_decoder.hpp"
+#include "hal/inceptors/evdev_decoder.hpp"
 
 namespace hsim::hal {
 namespace {

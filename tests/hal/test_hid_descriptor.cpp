@@ -2,8 +2,8 @@
 
 #include <string>
 
-#include "hal/hidraw_descriptor.hpp"
-#include "hal/hidraw_source.hpp"
+#include "hal/inceptors/hidraw_descriptor.hpp"
+#include "hal/inceptors/hidraw_source.hpp"
 #include "hid_test_descriptors.hpp"
 
 namespace hsim::hal {

@@ -1,7 +1,7 @@
 // Staleness, failure and fail-safe on the virtual clock.
 #include <gtest/gtest.h>
 
-#include "hal/inceptor_hub.hpp"
+#include "hal/inceptors/inceptor_hub.hpp"
 #include "rt/alloc_counter.hpp"
 
 namespace hsim::hal {

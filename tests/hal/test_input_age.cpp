@@ -4,7 +4,7 @@
 
 #include <cstdint>
 
-#include "hal/inceptor_age.hpp"
+#include "hal/inceptors/inceptor_age.hpp"
 
 namespace {
 using hsim::hal::InputAgeStats;

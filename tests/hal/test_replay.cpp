@@ -6,8 +6,8 @@
 #include <sstream>
 #include <vector>
 
-#include "hal/inceptor_hub.hpp"
-#include "hal/inceptor_scripted.hpp"
+#include "hal/inceptors/inceptor_hub.hpp"
+#include "hal/inceptors/inceptor_scripted.hpp"
 
 namespace hsim::hal {
 namespace {

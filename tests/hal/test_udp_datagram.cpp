@@ -3,7 +3,7 @@
 #include <cstring>
 #include <limits>
 
-#include "hal/udp_inceptor_datagram.hpp"
+#include "hal/inceptors/udp_inceptor_datagram.hpp"
 
 namespace hsim::hal {
 namespace {

@@ -8,8 +8,8 @@
 #include <chrono>
 #include <thread>
 
-#include "hal/inceptor_io_thread.hpp"
-#include "hal/udp_inceptor_source.hpp"
+#include "hal/inceptors/inceptor_io_thread.hpp"
+#include "hal/inceptors/udp_inceptor_source.hpp"
 
 namespace hsim::hal {
 namespace {

@@ -11,9 +11,9 @@ if(NOT HSIM_LIBEVDEV_STATIC)
 endif()
 # Only the inceptor backends (other hal/src files belong to other devices).
 file(GLOB _lab_hal CONFIGURE_DEPENDS
-  ${CMAKE_SOURCE_DIR}/hal/src/inceptor_*.cpp ${CMAKE_SOURCE_DIR}/hal/src/can_*.cpp
-  ${CMAKE_SOURCE_DIR}/hal/src/evdev_*.cpp ${CMAKE_SOURCE_DIR}/hal/src/hidraw_*.cpp
-  ${CMAKE_SOURCE_DIR}/hal/src/udp_inceptor_*.cpp ${CMAKE_SOURCE_DIR}/hal/src/udp_peer_rule.cpp)
+  ${CMAKE_SOURCE_DIR}/hal/src/inceptors/inceptor_*.cpp ${CMAKE_SOURCE_DIR}/hal/src/inceptors/can_*.cpp
+  ${CMAKE_SOURCE_DIR}/hal/src/inceptors/evdev_*.cpp ${CMAKE_SOURCE_DIR}/hal/src/inceptors/hidraw_*.cpp
+  ${CMAKE_SOURCE_DIR}/hal/src/inceptors/udp_inceptor_*.cpp ${CMAKE_SOURCE_DIR}/hal/src/net/udp_peer_rule.cpp)
 add_executable(kernel_lab kernel_lab.cpp ${_lab_hal} ${CMAKE_SOURCE_DIR}/rt/src/time.cpp)
 target_include_directories(kernel_lab PRIVATE ${CMAKE_SOURCE_DIR}/hal/include ${CMAKE_SOURCE_DIR}/rt/include
                            ${LIBEVDEV_INCLUDE_DIRS})

@@ -23,11 +23,11 @@
 #include <filesystem>
 #include <thread>
 
-#include "hal/can_socket_source.hpp"
-#include "hal/evdev_source.hpp"
-#include "hal/hidraw_source.hpp"
-#include "hal/inceptor_age.hpp"
-#include "hal/inceptor_io_thread.hpp"
+#include "hal/inceptors/can_socket_source.hpp"
+#include "hal/inceptors/evdev_source.hpp"
+#include "hal/inceptors/hidraw_source.hpp"
+#include "hal/inceptors/inceptor_age.hpp"
+#include "hal/inceptors/inceptor_io_thread.hpp"
 #include "../hal/hid_test_descriptors.hpp"
 
 namespace hsim::hal {

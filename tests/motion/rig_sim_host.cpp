@@ -8,8 +8,8 @@
 #include <cstdlib>
 #include <ctime>
 
-#include "hal/motion_frame.hpp"
-#include "hal/motion_udp.hpp"
+#include "hal/motion/motion_frame.hpp"
+#include "hal/motion/motion_udp.hpp"
 #include "motion/motion_system.hpp"
 
 namespace {

@@ -5,7 +5,7 @@
 
 #include <Eigen/Core>
 
-#include "hal/motion_link.hpp"
+#include "hal/motion/motion_link.hpp"
 #include "motion/motion_system.hpp"
 #include "rt/alloc_counter.hpp"
 

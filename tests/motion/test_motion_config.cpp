@@ -5,7 +5,7 @@
 #include "config/motion_config.hpp"
 #include "config/rig_config.hpp"
 #include "config/toml_reader.hpp"
-#include "hal/motion_frame.hpp"
+#include "hal/motion/motion_frame.hpp"
 
 using namespace hsim::config;
 

@@ -9,10 +9,10 @@
 #include <cmath>
 #include <cstring>
 
-#include "hal/loading_protocol.hpp"
-#include "hal/motion_frame.hpp"
-#include "hal/motion_link.hpp"
-#include "hal/motion_udp.hpp"
+#include "hal/loading/loading_protocol.hpp"
+#include "hal/motion/motion_frame.hpp"
+#include "hal/motion/motion_link.hpp"
+#include "hal/motion/motion_udp.hpp"
 
 using namespace hsim::hal;
 
@@ -238,8 +238,8 @@ TEST(LoaderHostLink, MarksTheInceptorStaleWithoutReports) {
   EXPECT_TRUE(host.poll(101'000'000).stale);  // 100 ms after the last report
 }
 
-#include "hal/inceptor_hub.hpp"
-#include "hal/loader_inceptor_source.hpp"
+#include "hal/inceptors/inceptor_hub.hpp"
+#include "hal/loading/loader_inceptor_source.hpp"
 
 TEST(LoaderInceptorSource, ReportsBecomeInceptorAxesThatGoStaleWhenTheLinkIsLost) {
   // The default loader travel (models/loading/README.md).

@@ -25,9 +25,9 @@
 #include <thread>
 #include <vector>
 
-#include "hal/loading_protocol.hpp"
-#include "hal/motion_link.hpp"
-#include "hal/motion_udp.hpp"
+#include "hal/loading/loading_protocol.hpp"
+#include "hal/motion/motion_link.hpp"
+#include "hal/motion/motion_udp.hpp"
 
 using nlohmann::json;
 

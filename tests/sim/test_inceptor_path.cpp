@@ -11,7 +11,7 @@
 #include "config/contact_config.hpp"
 #include "config/scenario_config.hpp"
 #include "config/ship_config.hpp"
-#include "hal/inceptor_sample.hpp"
+#include "hal/inceptors/inceptor_sample.hpp"
 #include "rt/alloc_counter.hpp"
 #include "rt/executive.hpp"
 #include "rt/latest.hpp"

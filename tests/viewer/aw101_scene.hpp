@@ -2,7 +2,7 @@
 // The scene the viewer's tests draw and compute with: the AW101-class
 // aircraft and FREMM-class frigate of config/ (their files' figures), a sea
 // of 20 x 5 components (all drawn) or calm.
-#include "hal/visual_scene.hpp"
+#include "hal/visual/visual_scene.hpp"
 
 namespace hsim::test {
 

@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "aw101_scene.hpp"
-#include "hal/visual_codec.hpp"
+#include "hal/visual/visual_codec.hpp"
 #include "viewer/flight_data.hpp"
 #include "viewer/link.hpp"
 #include "viewer/meshes.hpp"

@@ -6,7 +6,7 @@ and src/MultiPlayer/mpmessages.hxx; "Exchanging Data with X-Plane";
 docs/hsim-visual.md) with Python's struct module, independently of the C++
 encoders. Run once; its output is pasted into the test. Derived quantities
 (body velocity, Euler rates, ECEF, angle-axis) follow the formulas stated in
-hal/include/hal/visual_codec.hpp, in the same order of operations, so that
+hal/include/hal/visual/visual_codec.hpp, in the same order of operations, so that
 the doubles round to the same float32.
 """
 import math

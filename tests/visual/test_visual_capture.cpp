@@ -24,8 +24,8 @@
 #include <thread>
 #include <vector>
 
-#include "hal/visual_codec.hpp"
-#include "hal/visual_link.hpp"
+#include "hal/visual/visual_codec.hpp"
+#include "hal/visual/visual_link.hpp"
 #include "udp_receiver.hpp"
 
 extern char** environ;

@@ -14,8 +14,8 @@
 #include <numbers>
 #include <string>
 
-#include "hal/visual_codec.hpp"
-#include "hal/visual_geodesy.hpp"
+#include "hal/visual/visual_codec.hpp"
+#include "hal/visual/visual_geodesy.hpp"
 
 namespace {
 

@@ -17,7 +17,7 @@
 #include <thread>
 #include <vector>
 
-#include "hal/visual_link.hpp"
+#include "hal/visual/visual_link.hpp"
 #include "udp_receiver.hpp"
 
 extern char** environ;

@@ -3,7 +3,7 @@
 // each violation cause is produced by making its interval the largest.
 #include <gtest/gtest.h>
 
-#include "hal/visual_latency.hpp"
+#include "hal/visual/visual_latency.hpp"
 #include "rt/alloc_counter.hpp"
 
 namespace {

@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "hal/visual_codec.hpp"
-#include "hal/visual_link.hpp"
+#include "hal/visual/visual_codec.hpp"
+#include "hal/visual/visual_link.hpp"
 #include "rt/alloc_counter.hpp"
 #include "rt/time.hpp"
 #include "udp_receiver.hpp"

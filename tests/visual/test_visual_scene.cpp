@@ -9,8 +9,8 @@
 #include <limits>
 #include <vector>
 
-#include "hal/visual_link.hpp"
-#include "hal/visual_scene.hpp"
+#include "hal/visual/visual_link.hpp"
+#include "hal/visual/visual_scene.hpp"
 #include "rt/alloc_counter.hpp"
 #include "udp_receiver.hpp"
 

@@ -30,9 +30,9 @@
 
 #include "config/motion_config.hpp"
 #include "config/toml_reader.hpp"
-#include "hal/loading_protocol.hpp"
-#include "hal/motion_frame.hpp"
-#include "hal/motion_udp.hpp"
+#include "hal/loading/loading_protocol.hpp"
+#include "hal/motion/motion_frame.hpp"
+#include "hal/motion/motion_udp.hpp"
 #include "loading/force_feel.hpp"
 #include "motion/actuator_shaper.hpp"
 #include "motion/motion_system.hpp"

@@ -13,7 +13,7 @@
 
 #include <fmt/format.h>
 
-#include "hal/visual_codec.hpp"
+#include "hal/visual/visual_codec.hpp"
 #include "rt/time.hpp"
 
 namespace hsim::viewer {

@@ -7,7 +7,7 @@
 
 #include "config/motion_config.hpp"
 #include "config/visual_config.hpp"
-#include "hal/inceptor_rig.hpp"
+#include "hal/inceptors/inceptor_rig.hpp"
 
 namespace hsim::config {
 

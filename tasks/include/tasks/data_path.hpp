@@ -23,7 +23,7 @@
 // one output channel.
 #include <array>
 
-#include "hal/inceptor_sample.hpp"
+#include "hal/inceptors/inceptor_sample.hpp"
 #include "rt/latest.hpp"
 #include "tasks/messages.hpp"
 

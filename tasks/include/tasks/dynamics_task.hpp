@@ -20,8 +20,8 @@
 #include <span>
 
 #include "flight/flight_step.hpp"
-#include "hal/inceptor_age.hpp"
-#include "hal/inceptor_sample.hpp"
+#include "hal/inceptors/inceptor_age.hpp"
+#include "hal/inceptors/inceptor_sample.hpp"
 #include "rt/executive.hpp"
 #include "rt/latest.hpp"
 #include "tasks/history.hpp"

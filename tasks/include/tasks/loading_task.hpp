@@ -11,8 +11,8 @@
 #include <cstdint>
 
 #include "config/motion_config.hpp"
-#include "hal/inceptor_hub.hpp"
-#include "hal/loader_inceptor_source.hpp"
+#include "hal/inceptors/inceptor_hub.hpp"
+#include "hal/loading/loader_inceptor_source.hpp"
 #include "rt/executive.hpp"
 #include "rt/latest.hpp"
 #include "tasks/messages.hpp"

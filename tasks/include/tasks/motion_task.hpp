@@ -7,7 +7,7 @@
 #include <cstdint>
 
 #include "config/motion_config.hpp"
-#include "hal/motion_link.hpp"
+#include "hal/motion/motion_link.hpp"
 #include "motion/motion_system.hpp"
 #include "rt/executive.hpp"
 #include "rt/latest.hpp"

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "contact/contact_model.hpp"
-#include "hal/inceptor_age.hpp"
+#include "hal/inceptors/inceptor_age.hpp"
 #include "heli/model.hpp"
 #include "heli/trim.hpp"
 #include "pilot/pilot.hpp"

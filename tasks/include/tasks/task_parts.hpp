@@ -3,7 +3,7 @@
 // `make` column): the simulation's setup, its models, the start, the channels
 // and the instructor's link. Simulation fills it once, off the periodic path.
 #include "flight/flight_step.hpp"
-#include "hal/visual_scene.hpp"
+#include "hal/visual/visual_scene.hpp"
 #include "heli/model.hpp"
 #include "pilot/pilot.hpp"
 #include "tasks/data_path.hpp"

@@ -9,10 +9,10 @@
 #include <cstdint>
 #include <span>
 
-#include "hal/visual_geodesy.hpp"
-#include "hal/visual_latency.hpp"
-#include "hal/visual_link.hpp"
-#include "hal/visual_scene.hpp"
+#include "hal/visual/visual_geodesy.hpp"
+#include "hal/visual/visual_latency.hpp"
+#include "hal/visual/visual_link.hpp"
+#include "hal/visual/visual_scene.hpp"
 #include "rt/executive.hpp"
 #include "rt/latest.hpp"
 #include "tasks/instructor.hpp"

@@ -4,7 +4,7 @@
 #include <cstdlib>
 #include <cstring>
 
-#include "hal/can_decoder.hpp"
+#include "hal/inceptors/can_decoder.hpp"
 
 using namespace hsim::hal;
 

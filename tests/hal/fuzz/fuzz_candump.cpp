@@ -5,7 +5,7 @@
 #include <string>
 #include <string_view>
 
-#include "hal/can_decoder.hpp"
+#include "hal/inceptors/can_decoder.hpp"
 
 using namespace hsim::hal;
 

@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "hal/evdev_decoder.hpp"
+#include "hal/inceptors/evdev_decoder.hpp"
 
 using namespace hsim::hal;
 

@@ -5,8 +5,8 @@
 #include <cstdlib>
 #include <string>
 
-#include "hal/hidraw_descriptor.hpp"
-#include "hal/hidraw_source.hpp"
+#include "hal/inceptors/hidraw_descriptor.hpp"
+#include "hal/inceptors/hidraw_source.hpp"
 
 using namespace hsim::hal;
 

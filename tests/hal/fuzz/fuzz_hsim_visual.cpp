@@ -9,8 +9,8 @@
 #include <cstring>
 #include <span>
 
-#include "hal/visual_codec.hpp"
-#include "hal/visual_scene.hpp"
+#include "hal/visual/visual_codec.hpp"
+#include "hal/visual/visual_scene.hpp"
 
 using namespace hsim::hal;
 

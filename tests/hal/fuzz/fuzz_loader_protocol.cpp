@@ -7,7 +7,7 @@
 #include <cstring>
 #include <span>
 
-#include "hal/loading_protocol.hpp"
+#include "hal/loading/loading_protocol.hpp"
 
 using namespace hsim::hal;
 

@@ -7,7 +7,7 @@
 #include <cstring>
 #include <span>
 
-#include "hal/motion_frame.hpp"
+#include "hal/motion/motion_frame.hpp"
 
 using namespace hsim::hal;
 

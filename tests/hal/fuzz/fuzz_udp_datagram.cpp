@@ -3,7 +3,7 @@
 #include <cstdint>
 #include <cstdlib>
 
-#include "hal/udp_inceptor_datagram.hpp"
+#include "hal/inceptors/udp_inceptor_datagram.hpp"
 
 using namespace hsim::hal;
 

@@ -3,8 +3,8 @@
 // frame and its scene: pure arithmetic (tested without a window).
 #include <cstdint>
 
-#include "hal/visual_frame.hpp"
-#include "hal/visual_scene.hpp"
+#include "hal/visual/visual_frame.hpp"
+#include "hal/visual/visual_scene.hpp"
 
 namespace hsim::viewer {
 

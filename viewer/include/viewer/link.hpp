@@ -8,8 +8,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "hal/visual_frame.hpp"
-#include "hal/visual_scene.hpp"
+#include "hal/visual/visual_frame.hpp"
+#include "hal/visual/visual_scene.hpp"
 
 namespace hsim::viewer {
 

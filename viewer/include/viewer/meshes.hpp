@@ -7,8 +7,8 @@
 #include <array>
 #include <vector>
 
-#include "hal/visual_frame.hpp"
-#include "hal/visual_scene.hpp"
+#include "hal/visual/visual_frame.hpp"
+#include "hal/visual/visual_scene.hpp"
 
 namespace hsim::viewer {
 

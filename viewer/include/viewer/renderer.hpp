@@ -8,8 +8,8 @@
 #include <memory>
 #include <vector>
 
-#include "hal/visual_frame.hpp"
-#include "hal/visual_scene.hpp"
+#include "hal/visual/visual_frame.hpp"
+#include "hal/visual/visual_scene.hpp"
 #include "viewer/meshes.hpp"
 #include "viewer/sea_surface.hpp"
 #include "viewer/view.hpp"

@@ -8,7 +8,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "hal/visual_scene.hpp"
+#include "hal/visual/visual_scene.hpp"
 #include "ship/sea.hpp"
 
 namespace hsim::viewer {

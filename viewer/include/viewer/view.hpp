@@ -12,8 +12,8 @@
 
 #include <Eigen/Geometry>
 
-#include "hal/visual_frame.hpp"
-#include "hal/visual_scene.hpp"
+#include "hal/visual/visual_frame.hpp"
+#include "hal/visual/visual_scene.hpp"
 
 namespace hsim::viewer {
 

@@ -1,0 +1,105 @@
+#pragma once
+// Host-side rig links, ready for the motion and loading tasks.
+//
+// MotionSender: sends the motion drive's output to a platform as HSMO
+// datagrams or generic frames, decimated from the task rate to the
+// configured output rate (60 Hz up to the task rate), never while the drive
+// says output is disabled. Inputs are plain values (hal does not see models).
+//
+// LoaderHostLink: the host side of HSCL; sends commands, polls reports and
+// turns them into an inceptor sample that is marked stale when no report
+// arrived within the timeout.
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "hal/loading/loading_protocol.hpp"
+#include "hal/motion/motion_frame.hpp"
+#include "hal/motion/motion_udp.hpp"
+
+namespace hsim::hal {
+
+struct MotionSample {
+  bool output_enabled = false;
+  std::uint8_t state = 0;                  // motion::SafetyState
+  std::array<double, 6> length_m{};        // shaped actuator commands
+  std::array<double, 6> pose{};            // x, y, z (m), roll, pitch, yaw (rad)
+};
+
+struct MotionSenderConfig {
+  bool frame = false;                      // false: HSMO datagrams; true: generic frame
+  std::string frame_format;                // for frame = true
+  std::string host = "127.0.0.1";
+  std::uint16_t port = 4123;
+  std::string bind_address = "127.0.0.1";  // hsim's side of the link (hal/udp_peer_rule.hpp)
+  double rate_hz = 60.0;
+  double task_rate_hz = 384.6;             // the rate send() is called at
+  double min_length_m = 0.0, max_length_m = 1.0;  // stroke, for L1..L6 channels
+  double pose_range_m = 0.15, pose_range_rad = 0.349;
+  // The platform answers with HSMO status datagrams (docs/motion-output.md,
+  // section 3) and is silent when none came for this long; 0: the platform
+  // sends none, nothing is expected.
+  double status_timeout_ms = 0.0;
+};
+
+class MotionSender {
+ public:
+  // Returns "" or the reason (bad format string, socket error).
+  std::string open(const MotionSenderConfig& c);
+  // Call once per motion-task step; sends when the decimation counter says so.
+  // Returns true if a packet was sent. No allocation.
+  bool step(const MotionSample& s, std::int64_t now_ns) noexcept;
+  std::uint64_t sent() const noexcept { return sent_; }
+  std::uint64_t send_errors() const noexcept { return errors_; }
+  // Datagrams that arrived on the link's socket from anyone but the platform
+  // (read and dropped every step).
+  std::uint64_t rejected() const noexcept { return sock_.rejected(); }
+  // From the platform: whatever is not a status (dropped), and its status datagrams.
+  std::uint64_t ignored() const noexcept { return ignored_; }
+  std::uint64_t statuses() const noexcept { return statuses_; }
+  const PlatformStatus& last_status() const noexcept { return status_; }
+  // The platform is silent: a status is expected (status_timeout_ms > 0) and
+  // none arrived for that long, counted from the first send if none ever did.
+  bool platform_silent(std::int64_t now_ns) const noexcept;
+  int fd() const noexcept { return sock_.fd(); }
+  std::size_t frame_size() const noexcept { return frame_size_; }
+  const std::array<std::uint8_t, 256>& last_packet() const noexcept { return buf_; }
+
+ private:
+  MotionSenderConfig c_;
+  FrameFormat format_;
+  UdpEndpoint sock_;
+  double phase_ = 1.0;                     // output periods elapsed, send at >= 1
+  std::uint32_t seq_ = 0;
+  std::uint64_t sent_ = 0, errors_ = 0, ignored_ = 0, statuses_ = 0;
+  std::int64_t last_heard_ns_ = 0;        // newest status, or the first send before any
+  PlatformStatus status_{};
+  std::size_t frame_size_ = 0;
+  std::array<std::uint8_t, 256> buf_{};
+};
+
+class LoaderHostLink {
+ public:
+  explicit LoaderHostLink(std::int64_t timeout_ns = 100'000'000) noexcept : monitor_(timeout_ns) {}
+  // Binds to bind_address (an ephemeral port) and takes reports from host:port only.
+  std::string open(const std::string& host, std::uint16_t port, const std::string& bind_address = "127.0.0.1");
+  bool send(LoaderCommand c, std::int64_t now_ns) noexcept;  // stamps seq and time
+  // Datagrams from anyone but the loader, dropped before decoding.
+  std::uint64_t rejected() const noexcept { return sock_.rejected(); }
+  bool heartbeat(std::int64_t now_ns) noexcept;
+  // Drains pending reports; returns the latest sample with `stale` set from
+  // the timeout and the loader's own status.
+  const LoaderInceptorSample& poll(std::int64_t now_ns) noexcept;
+  const LinkMonitor& monitor() const noexcept { return monitor_; }
+  std::uint16_t local_port() const noexcept { return sock_.local_port(); }
+  int fd() const noexcept { return sock_.fd(); }
+
+ private:
+  UdpEndpoint sock_;
+  LinkMonitor monitor_;
+  std::uint32_t seq_ = 0;
+  LoaderInceptorSample sample_{};
+  std::array<std::uint8_t, 256> buf_{};
+};
+
+}  // namespace hsim::hal

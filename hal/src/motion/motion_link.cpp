@@ -1,0 +1,115 @@
+#include "hal/motion/motion_link.hpp"
+
+#include <algorithm>
+
+namespace hsim::hal {
+
+std::string MotionSender::open(const MotionSenderConfig& c) {
+  c_ = c;
+  if (!(c.rate_hz > 0.0) || !(c.task_rate_hz > 0.0)) return "rate_hz and task_rate_hz must be > 0";
+  if (c.frame) {
+    std::string err;
+    auto f = parse_frame_format(c.frame_format, err);
+    if (!f) return "frame_format: " + err;
+    if (f->size_bytes > buf_.size()) return "frame_format: frame longer than 256 bytes";
+    format_ = *f;
+    frame_size_ = f->size_bytes;
+  } else {
+    frame_size_ = MotionDatagram::kSize;
+  }
+  if (std::string e = sock_.open(c.bind_address, 0); !e.empty()) return e;
+  return sock_.connect_to(c.host, c.port);
+}
+
+bool MotionSender::step(const MotionSample& s, std::int64_t now_ns) noexcept {
+  // What the platform sends: its status datagrams; anything else from it is
+  // drained and counted (from elsewhere: rejected()).
+  std::array<std::uint8_t, 64> in{};
+  for (int i = 0; i < UdpEndpoint::kMaxReadsPerCall; ++i) {
+    const long n = sock_.receive(in);
+    if (n <= 0) break;
+    PlatformStatus st;
+    if (decode(std::span<const std::uint8_t>(in.data(), static_cast<std::size_t>(n)), st)) {
+      status_ = st;
+      ++statuses_;
+      last_heard_ns_ = now_ns;
+    } else {
+      ++ignored_;
+    }
+  }
+  // Decimation: an output rate at or above the task rate sends every step.
+  phase_ += std::min(1.0, c_.rate_hz / c_.task_rate_hz);
+  if (phase_ < 1.0 - 1e-9) return false;
+  phase_ -= 1.0;
+  if (!s.output_enabled) return false;
+  std::size_t n = 0;
+  if (c_.frame) {
+    std::array<double, kFrameChannels> v{};
+    v.fill(0.5);
+    for (std::size_t i = 0; i < 6; ++i) v[kChannelL1 + i] = normalise(s.length_m[i], c_.min_length_m, c_.max_length_m);
+    for (std::size_t i = 0; i < 3; ++i) v[kChannelSurge + i] = normalise(s.pose[i], -c_.pose_range_m, c_.pose_range_m);
+    for (std::size_t i = 3; i < 6; ++i) v[kChannelSurge + i] = normalise(s.pose[i], -c_.pose_range_rad, c_.pose_range_rad);
+    n = format_frame(format_, v, buf_);
+  } else {
+    MotionDatagram d;
+    d.state = s.state;
+    d.seq = ++seq_;
+    d.host_time_ns = now_ns;
+    for (std::size_t i = 0; i < 6; ++i) {
+      d.pose[i] = static_cast<float>(s.pose[i]);
+      d.length_m[i] = static_cast<float>(s.length_m[i]);
+    }
+    n = encode(d, buf_);
+  }
+  if (sock_.send(std::span<const std::uint8_t>(buf_.data(), n))) {
+    ++sent_;
+    if (last_heard_ns_ == 0) last_heard_ns_ = now_ns;  // the platform's silence counts from the first send
+    return true;
+  }
+  ++errors_;
+  return false;
+}
+
+bool MotionSender::platform_silent(std::int64_t now_ns) const noexcept {
+  return c_.status_timeout_ms > 0.0 && last_heard_ns_ != 0 &&
+         static_cast<double>(now_ns - last_heard_ns_) > c_.status_timeout_ms * 1e6;
+}
+
+std::string LoaderHostLink::open(const std::string& host, std::uint16_t port, const std::string& bind_address) {
+  if (std::string e = sock_.open(bind_address, 0); !e.empty()) return e;
+  return sock_.connect_to(host, port);
+}
+
+bool LoaderHostLink::send(LoaderCommand c, std::int64_t now_ns) noexcept {
+  c.seq = ++seq_;
+  c.time_ns = now_ns;
+  const std::size_t n = encode(c, buf_);
+  return sock_.send(std::span<const std::uint8_t>(buf_.data(), n));
+}
+
+bool LoaderHostLink::heartbeat(std::int64_t now_ns) noexcept {
+  const std::size_t n = encode(LoaderHeartbeat{++seq_, now_ns}, buf_);
+  return sock_.send(std::span<const std::uint8_t>(buf_.data(), n));
+}
+
+const LoaderInceptorSample& LoaderHostLink::poll(std::int64_t now_ns) noexcept {
+  long n = 0;
+  for (int i = 0; i < UdpEndpoint::kMaxReadsPerCall && (n = sock_.receive(buf_)) > 0; ++i) {
+    LoaderReport r;
+    if (!decode(std::span<const std::uint8_t>(buf_.data(), static_cast<std::size_t>(n)), r)) continue;
+    if (!monitor_.accept(r.seq, now_ns)) continue;
+    for (std::size_t a = 0; a < kLoaderAxes; ++a) {
+      sample_.position_m[a] = r.axis[a].position_m;
+      sample_.force_N[a] = r.axis[a].force_N;
+      sample_.trim_m[a] = r.axis[a].trim_m;
+    }
+    sample_.buttons = r.buttons;
+    sample_.loader_status = r.status;
+    sample_.receive_ns = now_ns;
+    sample_.seq = r.seq;
+  }
+  sample_.stale = !monitor_.fresh(now_ns);
+  return sample_;
+}
+
+}  // namespace hsim::hal
