@@ -12,7 +12,7 @@ target_link_libraries(hsim PRIVATE hsim_tasks hsim_hal hsim_config hsim_rt CLI11
 if(TARGET hsim_viewer)
   target_link_libraries(hsim PRIVATE hsim_viewer)
 endif()
-foreach(_m IN ITEMS heli ship contact afcs pilot motion loading controls hq)
+foreach(_m IN ITEMS heli ship contact afcs pilot motion loading control_system hq)
   if(TARGET hsim_models_${_m})
     target_link_libraries(hsim PRIVATE hsim_models_${_m})
   endif()

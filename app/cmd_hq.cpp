@@ -152,7 +152,7 @@ void run_hq(const Options& o) {
   doc.finish();
   const heli::Model model(params);
   const double dt = model.nominal_dt_s();
-  std::optional<controls::ControlSystemParams> cs;
+  std::optional<control_system::ControlSystemParams> cs;
   if (spec) cs = spec->at_step(dt);
   const afcs::Params afcs_params;
   const Criteria crit = load_criteria(o.criteria.empty() ? config::config_dir() + "/hq/ads33e.toml" : o.criteria);

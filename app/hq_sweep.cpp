@@ -5,7 +5,7 @@
 
 #include "common/frames.hpp"
 #include "common/units.hpp"
-#include "controls/delay.hpp"
+#include "control_system/delay.hpp"
 #include "heli/manoeuvre.hpp"
 
 namespace hsim::app::hq {
@@ -63,9 +63,9 @@ SweepRecord fly_sweep(const heli::Model& model, const heli::TrimResult& trim, co
   afcs::ModeRequest modes;
   modes.sas = spec.sas;
 
-  std::optional<controls::ControlSystem> cs;
+  std::optional<control_system::ControlSystem> cs;
   if (spec.control_system) cs.emplace(*spec.control_system, dt);
-  controls::TickDelay<std::array<double, 4>> delay(spec.added_delay_ticks, trim_stick);
+  control_system::TickDelay<std::array<double, 4>> delay(spec.added_delay_ticks, trim_stick);
   bool at_rest = false;
 
   const frames::Euler e0 = frames::euler_from_quat(s.body.q_world_body);
@@ -126,12 +126,12 @@ SweepRecord fly_sweep(const heli::Model& model, const heli::TrimResult& trim, co
     }
     heli::BladeAngles b = heli::blade_angles_from_trim(p.rigging, trim, {c[0], c[1], c[2], c[3]});
     if (cs) {
-      const controls::BladePitch asked{{b.theta0_rad, b.theta1c_rad, b.theta1s_rad}, b.tail_collective_rad};
+      const control_system::BladePitch asked{{b.theta0_rad, b.theta1c_rad, b.theta1s_rad}, b.tail_collective_rad};
       if (!at_rest) {
         cs->reset(asked, late);
         at_rest = true;
       }
-      const controls::BladePitch got = cs->step(asked);
+      const control_system::BladePitch got = cs->step(asked);
       b = {got.main.theta0_rad, got.main.theta1c_rad, got.main.theta1s_rad, got.tail_rad};
     }
     in.controls = b;

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "afcs/afcs.hpp"
-#include "controls/control_system.hpp"
+#include "control_system/control_system.hpp"
 #include "heli/model.hpp"
 #include "heli/trim.hpp"
 #include "hq/chirp.hpp"
@@ -29,7 +29,7 @@ struct SweepSpec {
   // The aircraft's control system (nullopt: the rigging's angles to the
   // blades directly), and a delay added between the cockpit and the AFCS
   // and mix, in whole ticks.
-  std::optional<controls::ControlSystemParams> control_system;
+  std::optional<control_system::ControlSystemParams> control_system;
   std::size_t added_delay_ticks = 0;
   hsim::hq::Chirp chirp;          // its amplitude in inceptor units (fraction of travel)
   double hold_s = 3.0;            // trim held before and after the chirp

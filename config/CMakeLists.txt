@@ -7,7 +7,7 @@ file(GLOB _config_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cp
 add_library(hsim_config ${_config_sources})
 target_include_directories(hsim_config PUBLIC include)
 target_link_libraries(hsim_config PUBLIC PkgConfig::TOMLPP fmt::fmt hsim_rt hsim_models_common)
-foreach(_m IN ITEMS heli ship airwake contact afcs pilot motion loading controls)
+foreach(_m IN ITEMS heli ship airwake contact afcs pilot motion loading control_system)
   if(TARGET hsim_models_${_m})
     target_link_libraries(hsim_config PUBLIC hsim_models_${_m})
   endif()

@@ -346,7 +346,7 @@ struct IosServer::Impl {
                      {"tail_rotor_drive", st.failures.tail_rotor_drive},
                      {"inceptor_axes", held}};
     const afcs::ModeRequest& scen = sim.setup().afcs_modes;
-    const afcs::ModeRequest m2 = (st.afcs_modes & tasks::kAfcsSetByIos) != 0 ? tasks::SasTask::modes_of(st.afcs_modes) : scen;
+    const afcs::ModeRequest m2 = (st.afcs_modes & tasks::kAfcsSetByIos) != 0 ? tasks::AfcsTask::modes_of(st.afcs_modes) : scen;
     nlohmann::json afcs_j = {{"set_by_ios", (st.afcs_modes & tasks::kAfcsSetByIos) != 0}};
     for (const tasks::AfcsModeName& mn : tasks::kAfcsModeNames) afcs_j[mn.name] = m2.*mn.mode;
     j["afcs"] = afcs_j;

@@ -18,9 +18,9 @@ using units::rad_to_deg;
 
 // One actuator's table. `unit` scales the file's units to the model's (1 for
 // metres, deg_to_rad(1) for degrees); `rate_key`, `stroke_key` its spelling.
-controls::ActuatorParams actuator(const Section& s, double unit, std::string_view rate_key,
+control_system::ActuatorParams actuator(const Section& s, double unit, std::string_view rate_key,
                                   std::string_view stroke_key) {
-  controls::ActuatorParams a;
+  control_system::ActuatorParams a;
   a.natural_frequency_radps = s.number("natural_frequency_radps", Range::positive());
   a.damping_ratio = s.number("damping_ratio", {0.0, 10.0, true, false});
   if (s.has(rate_key)) a.rate_limit_per_s = s.number(rate_key, Range::positive()) * unit;
@@ -53,7 +53,7 @@ std::optional<ControlSystemSpec> read_control_system(const Document& doc, const 
   spec.file = doc.path();
   spec.inceptor_delay_s = delay(*cs, "inceptor_delay_s", spec.inceptor_delay_line);
   spec.actuator_delay_s = delay(*cs, "actuator_delay_s", spec.actuator_delay_line);
-  controls::ControlSystemParams& p = spec.params;
+  control_system::ControlSystemParams& p = spec.params;
 
   const Section sw = cs->section("swashplate");
   p.swashplate.pitch_per_m_radpm = deg_to_rad(sw.number("pitch_per_m_deg", Range::positive()));
@@ -76,7 +76,7 @@ std::optional<ControlSystemSpec> read_control_system(const Document& doc, const 
 
   // The strokes must reach whatever the rigging can ask: the extensions are
   // linear in the blade angles, so their extremes are at the rigging's corners.
-  const controls::Swashplate plate(p.swashplate);
+  const control_system::Swashplate plate(p.swashplate);
   for (std::size_t i = 0; i < 3; ++i) {
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     for (double t0 : {rig.collective_low_rad, rig.collective_high_rad}) {
@@ -88,7 +88,7 @@ std::optional<ControlSystemSpec> read_control_system(const Document& doc, const 
         }
       }
     }
-    const controls::ActuatorParams& a = p.main_actuators[i];
+    const control_system::ActuatorParams& a = p.main_actuators[i];
     if (lo < a.position_min - 1e-9 || hi > a.position_max + 1e-9) {
       mains[i].fail("stroke_m", fmt::format("[{:.4f}, {:.4f}] m does not reach [{:.4f}, {:.4f}] m, where the rigging "
                                             "puts this actuator at its controls' corners",
@@ -105,13 +105,13 @@ std::optional<ControlSystemSpec> read_control_system(const Document& doc, const 
   return spec;
 }
 
-controls::ControlSystemParams ControlSystemSpec::at_step(double dt_s) const {
-  controls::ControlSystemParams p = params;
+control_system::ControlSystemParams ControlSystemSpec::at_step(double dt_s) const {
+  control_system::ControlSystemParams p = params;
   std::string why;
-  if (!controls::delay_ticks(inceptor_delay_s, dt_s, p.inceptor_delay_ticks, why)) {
+  if (!control_system::delay_ticks(inceptor_delay_s, dt_s, p.inceptor_delay_ticks, why)) {
     throw ConfigError(file, inceptor_delay_line, "control_system.inceptor_delay_s", why);
   }
-  if (!controls::delay_ticks(actuator_delay_s, dt_s, p.actuator_delay_ticks, why)) {
+  if (!control_system::delay_ticks(actuator_delay_s, dt_s, p.actuator_delay_ticks, why)) {
     throw ConfigError(file, actuator_delay_line, "control_system.actuator_delay_s", why);
   }
   return p;

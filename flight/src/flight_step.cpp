@@ -87,7 +87,7 @@ void FlightStep::frozen_state(SimState& s) const noexcept {
 
 // ------------------------------------------------------------ stages 1 and 2
 
-ControlsOut FlightStep::select_controls(std::uint64_t tick, double dt_s, const PilotOut& pilot,
+SelectionOut FlightStep::select_controls(std::uint64_t tick, double dt_s, const PilotOut& pilot,
                                         const CockpitSample* cockpit) noexcept {
   tick_ = tick;
   dt_s_ = dt_s;
@@ -106,7 +106,7 @@ ControlsOut FlightStep::select_controls(std::uint64_t tick, double dt_s, const P
     // stick, so it is what the delay would give.)
     sel.stick = control_system_->delay_inceptors(sel.stick);
   }
-  ControlsOut c;
+  SelectionOut c;
   c.tick = tick;
   c.stick = sel.stick;
   c.human_in_control = sel.human_in_control;
@@ -148,12 +148,12 @@ heli::Inputs FlightStep::control_path(const AfcsOut& afcs_in, std::array<double,
   in.controls = heli::blade_angles(p_.aircraft.rigging, {mixed[0], mixed[1], mixed[2], mixed[3]});
   if (control_system_) {
     heli::BladeAngles& b = in.controls;
-    const controls::BladePitch asked{{b.theta0_rad, b.theta1c_rad, b.theta1s_rad}, b.tail_collective_rad};
+    const control_system::BladePitch asked{{b.theta0_rad, b.theta1c_rad, b.theta1s_rad}, b.tail_collective_rad};
     if (!control_system_at_rest_) {
       control_system_->reset(asked, selection_.stick);
       control_system_at_rest_ = true;
     }
-    const controls::BladePitch got = control_system_->step(asked);
+    const control_system::BladePitch got = control_system_->step(asked);
     b = {got.main.theta0_rad, got.main.theta1c_rad, got.main.theta1s_rad, got.tail_rad};
   }
   const FailureState& f = instructed_.failures();

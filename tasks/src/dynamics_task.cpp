@@ -157,7 +157,7 @@ void DynamicsTask::simulate(const rt::TickContext& ctx) noexcept {
   const flight::CockpitSample cockpit_in = have_inceptors ? cockpit(is) : flight::CockpitSample{};
 
   // Call and publish: the control selection.
-  io_.controls_pub.publish(flight_.select_controls(ctx.tick, ctx.dt_s, po, have_inceptors ? &cockpit_in : nullptr));
+  io_.selection_pub.publish(flight_.select_controls(ctx.tick, ctx.dt_s, po, have_inceptors ? &cockpit_in : nullptr));
   const double t = static_cast<double>(ctx.tick) * ctx.dt_s;
   if (read_ns != 0) {
     // The release of simulated tick k is at t0 + k dt on the real clock,
@@ -200,7 +200,7 @@ std::unique_ptr<rt::Task> make_dynamics_task(TaskParts& p) {
   const bool loader = task_present(TaskId::kLoading, s);
   return std::make_unique<DynamicsTask>(
       s, p.models, p.start, p.trim, loader_device,
-      DynamicsTask::Io{d.pilot, d.afcs, s.inceptors, loader ? &d.loader_inceptor : nullptr, d.controls, d.state,
+      DynamicsTask::Io{d.pilot, d.afcs, s.inceptors, loader ? &d.loader_inceptor : nullptr, d.selection, d.state,
                        d.mission, p.recorder, &p.instructor});
 }
 

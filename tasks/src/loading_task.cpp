@@ -48,9 +48,9 @@ void LoadingTask::step(const rt::TickContext& ctx) noexcept {
   const std::int64_t now = real_clock_ ? rt::monotonic_now() : ctx.release_time_ns;
   AfcsOut ao;
   io_.afcs_sub.read(ao);
-  ControlsOut c;
+  SelectionOut c;
   c.stick = trim_stick_;
-  io_.controls_sub.read(c);
+  io_.selection_sub.read(c);
   // The spring centre. With back-driven sticks: the AFCS parallel trim
   // (which follows the stick while the force-trim release is held). With
   // spring-centred ones (additive trim): while the automatic pilot flies,
@@ -125,7 +125,7 @@ std::unique_ptr<rt::Task> make_loading_task(TaskParts& p) {
   const SimSetup& s = p.setup;
   DataPath& d = p.data;
   return std::make_unique<LoadingTask>(*s.loading, s.dt_s, s.rig_links, s.afcs.backdriven_sticks, p.trim.stick,
-                                       LoadingTask::Io{d.afcs, d.controls, d.loader_inceptor, d.loading_report});
+                                       LoadingTask::Io{d.afcs, d.selection, d.loader_inceptor, d.loading_report});
 }
 
 }  // namespace hsim::tasks

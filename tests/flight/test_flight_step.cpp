@@ -70,7 +70,7 @@ TEST(FlightStep, ItsStagesFlyTheAutomaticPilotsStickThroughTheMixAndAssembleTheS
   po.stick[0] += 0.01;
   AfcsOut ao;
   ao.series = {0.002, 0.0, 0.0, 0.0};
-  const ControlsOut c = f.select_controls(0, kDt, po, nullptr);
+  const SelectionOut c = f.select_controls(0, kDt, po, nullptr);
   EXPECT_EQ(c.stick, po.stick);
   EXPECT_FALSE(c.human_in_control);
   EXPECT_FALSE(f.flown_from_cockpit());
@@ -112,7 +112,7 @@ TEST(FlightStep, ACockpitSampleFliesWhenTheAutomaticPilotIsOff) {
   cs.input.axes[2] = {0.61, mission::AxisState::kValid, true};
   cs.buttons_valid = true;
   cs.trim_release = true;
-  const ControlsOut c = f.select_controls(0, kDt, rig.pilot(1), &cs);
+  const SelectionOut c = f.select_controls(0, kDt, rig.pilot(1), &cs);
   EXPECT_TRUE(c.human_in_control);
   EXPECT_TRUE(f.flown_from_cockpit());
   EXPECT_EQ(c.stick[2], 0.61);
@@ -156,12 +156,12 @@ TEST(FlightStep, AFailedInceptorAxisHoldsWhereItWasAndFailuresReachTheState) {
   PilotOut moved = rig.pilot(2);
   moved.stick[2] += 0.1;
   moved.stick[0] += 0.05;
-  const ControlsOut c = f.select_controls(1, kDt, moved, nullptr);
+  const SelectionOut c = f.select_controls(1, kDt, moved, nullptr);
   EXPECT_EQ(c.stick[2], rig.pilot_trim.stick[2]) << "the failed collective holds";
   EXPECT_EQ(c.stick[0], moved.stick[0]) << "the others follow";
   fail.what = cmd::Fail{Failure::kSas, true, 0};
   f.command(fail, kDt, rig.pilot_trim.stick, nullptr);
-  const ControlsOut c2 = f.select_controls(2, kDt, moved, nullptr);
+  const SelectionOut c2 = f.select_controls(2, kDt, moved, nullptr);
   EXPECT_TRUE(c2.afcs_failed);
   const SimState& s = f.advance(AfcsOut{}).state;
   EXPECT_TRUE(s.failures.sas);
@@ -184,7 +184,7 @@ TEST(FlightStep, AfterARestartTheNewTrimFliesUntilThePilotAndTheAfcsHaveRestarte
   old_afcs.seq = 9;
   old_afcs.series = {0.01, 0.0, 0.0, 0.0};
   // The automatic pilot's output from before its restart: the new trim flies; the AFCS's: nothing.
-  const ControlsOut c = f.select_controls(1, kDt, rig.pilot(5), nullptr);
+  const SelectionOut c = f.select_controls(1, kDt, rig.pilot(5), nullptr);
   EXPECT_EQ(c.stick, r.trim.stick);
   const SimState& s = f.advance(old_afcs).state;
   EXPECT_EQ(s.afcs_series, (std::array<double, 4>{}));

@@ -98,7 +98,7 @@ TEST(AircraftConfig, LandingGearTablesMayCarryContactModelKeys) {
 
 // The modified AW101 file's control system at step dt_s; the error text.
 std::string control_system_error(const std::string& from, const std::string& to, double dt_s = 0.0026,
-                                 controls::ControlSystemParams* out = nullptr) {
+                                 control_system::ControlSystemParams* out = nullptr) {
   std::string text = read(test::aircraft_path("aw101.toml"));
   const auto at = text.find(from);
   EXPECT_NE(at, std::string::npos) << from;
@@ -111,7 +111,7 @@ std::string control_system_error(const std::string& from, const std::string& to,
     const auto spec = config::read_control_system(doc, p.rigging);
     EXPECT_TRUE(spec.has_value());
     if (spec) {
-      const controls::ControlSystemParams cs = spec->at_step(dt_s);
+      const control_system::ControlSystemParams cs = spec->at_step(dt_s);
       if (out != nullptr) *out = cs;
     }
   } catch (const config::ConfigError& e) {
@@ -125,7 +125,7 @@ bool names_line_and_key(const std::string& e, const std::string& key) {
 }
 
 TEST(AircraftConfig, TheControlSystemIsReadWithItsUnitsAndItsDelaysInWholeTicks) {
-  controls::ControlSystemParams cs;
+  control_system::ControlSystemParams cs;
   ASSERT_EQ(control_system_error("actuator_delay_s = 0.0", "actuator_delay_s = 0.0208", 0.0026, &cs), "");
   EXPECT_EQ(cs.actuator_delay_ticks, 8u);
   EXPECT_EQ(cs.inceptor_delay_ticks, 0u);

@@ -10,8 +10,8 @@
 #include <numbers>
 #include <vector>
 
-#include "controls/actuator.hpp"
-#include "controls/delay.hpp"
+#include "control_system/actuator.hpp"
+#include "control_system/delay.hpp"
 #include "hq/ads33.hpp"
 #include "hq/chirp.hpp"
 #include "hq/frequency_response.hpp"
@@ -51,12 +51,12 @@ struct Record {
 // step (the actuator's exact hold-equivalent), then the delay in whole
 // ticks; a little deterministic noise on the output.
 Record sweep(const Known& k, double dt, std::size_t delay_ticks, double noise) {
-  controls::ActuatorParams ap;
+  control_system::ActuatorParams ap;
   ap.natural_frequency_radps = k.wn;
   ap.damping_ratio = k.zeta;
-  controls::Actuator sys(ap, dt);
+  control_system::Actuator sys(ap, dt);
   sys.reset(0.0);
-  controls::TickDelay<double> delay(delay_ticks, 0.0);
+  control_system::TickDelay<double> delay(delay_ticks, 0.0);
   Chirp c;
   c.w_min_radps = 0.1;
   c.w_max_radps = 25.0;
@@ -177,7 +177,7 @@ TEST(FrequencyResponse, TheHeaveFitRecoversAFirstOrderLagWithDelay) {
   const double dt = 0.01, T = 2.5, K = 0.3;
   Chirp c;
   c.duration_s = 90.0;
-  controls::TickDelay<double> delay(8, 0.0);
+  control_system::TickDelay<double> delay(8, 0.0);
   const double a = std::exp(-dt / T);
   double y = 0.0;
   std::vector<double> u, out;

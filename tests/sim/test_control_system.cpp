@@ -14,11 +14,11 @@
 namespace hsim {
 namespace {
 
-controls::ControlSystemParams aw101_control_system(const tasks::SimSetup& s) {
+control_system::ControlSystemParams aw101_control_system(const tasks::SimSetup& s) {
   config::Document doc(s.scenario.resolve(s.scenario.aircraft_file));
   const auto spec = config::read_control_system(doc, s.aircraft.rigging);
   EXPECT_TRUE(spec.has_value()) << "the AW101 file has a [control_system]";
-  return spec ? spec->at_step(s.dt_s) : controls::ControlSystemParams{};
+  return spec ? spec->at_step(s.dt_s) : control_system::ControlSystemParams{};
 }
 
 TEST(ControlSystemInTheLoop, DelaysAreExactTicksFromCockpitToMixAndFromMixToBlades) {
@@ -29,7 +29,7 @@ TEST(ControlSystemInTheLoop, DelaysAreExactTicksFromCockpitToMixAndFromMixToBlad
   tasks::SimSetup setup = test::default_setup();
   setup.afcs_modes = afcs::ModeRequest{};
   setup.afcs_modes.sas = false;
-  controls::ControlSystemParams cs = aw101_control_system(setup);
+  control_system::ControlSystemParams cs = aw101_control_system(setup);
   cs.inceptor_delay_ticks = 5;
   cs.actuator_delay_ticks = 7;
   for (auto* a : {&cs.main_actuators[0], &cs.main_actuators[1], &cs.main_actuators[2], &cs.tail_actuator}) {
@@ -74,7 +74,7 @@ TEST(ControlSystemInTheLoop, TheAw101ServosStartAtRestAndPassThePilotsStepsAtThe
   // rigging's angles.
   tasks::SimSetup setup = test::default_setup();
   setup.control_system = aw101_control_system(setup);
-  const controls::ControlSystemParams& cs = *setup.control_system;
+  const control_system::ControlSystemParams& cs = *setup.control_system;
   tasks::Simulation sim(setup);
   test::Hooked h(sim, [](std::uint64_t) {});
   test::run_schedule(sim, 4000, &h);

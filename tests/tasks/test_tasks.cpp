@@ -15,17 +15,17 @@
 #include "heli/trim.hpp"
 #include "pilot/pilot.hpp"
 #include "rt/time.hpp"
-#include "tasks/autopilot_task.hpp"
+#include "tasks/pilot_task.hpp"
 #include "tasks/data_path.hpp"
 #include "tasks/dynamics_task.hpp"
 #include "tasks/loading_task.hpp"
 #include "tasks/motion_task.hpp"
-#include "tasks/sas_task.hpp"
+#include "tasks/afcs_task.hpp"
 #include "tasks/visual_task.hpp"
 
 namespace {
 using namespace hsim;
-using tasks::ControlsOut;
+using tasks::SelectionOut;
 using tasks::SimState;
 
 constexpr double kDt = 0.0026;
@@ -66,19 +66,19 @@ SimState cruise() {
 }
 }  // namespace
 
-TEST(SasTask, PublishesWhatTheAfcsLawGivesForTheStateAndTheFlownStick) {
+TEST(AfcsTask, PublishesWhatTheAfcsLawGivesForTheStateAndTheFlownStick) {
   tasks::DataPath d;
   const afcs::Params p;
   const afcs::ModeRequest modes;
-  tasks::SasTask task(p, modes, kTrim, {d.state, d.controls, d.afcs});
+  tasks::AfcsTask task(p, modes, kTrim, {d.state, d.selection, d.afcs});
   task.step(tick(1, 2));
   EXPECT_EQ(d.afcs.publications(), 0u) << "no state yet: nothing published";
 
   const SimState s = cruise();
   d.state.publish(s);
-  ControlsOut c;
+  SelectionOut c;
   c.stick = {0.12, -0.05, 0.58, 0.0};
-  d.controls.publish(c);
+  d.selection.publish(c);
   task.step(tick(3, 2));
   tasks::AfcsOut out;
   ASSERT_NE(d.afcs.read(out), 0u);
@@ -89,37 +89,37 @@ TEST(SasTask, PublishesWhatTheAfcsLawGivesForTheStateAndTheFlownStick) {
   pin.stick = kTrim;
   afcs::State st = afcs::initial_state(p, pin, afcs::Sensors{});
   pin.stick = c.stick;
-  const afcs::Output o = afcs::step(p, st, modes, pin, tasks::SasTask::sensors(s), 2 * kDt);
+  const afcs::Output o = afcs::step(p, st, modes, pin, tasks::AfcsTask::sensors(s), 2 * kDt);
   EXPECT_EQ(out.series, o.series);
   EXPECT_EQ(out.trim, st.trim);
   EXPECT_TRUE(out.sas);
   EXPECT_FALSE(out.attitude);
 }
 
-TEST(SasTask, AnInceptorFailSafeEngagesTheAttitudeHoldOnlyWhileAHumanFlies) {
+TEST(AfcsTask, AnInceptorFailSafeEngagesTheAttitudeHoldOnlyWhileAHumanFlies) {
   tasks::DataPath d;
-  tasks::SasTask task(afcs::Params{}, afcs::ModeRequest{}, kTrim, {d.state, d.controls, d.afcs});
+  tasks::AfcsTask task(afcs::Params{}, afcs::ModeRequest{}, kTrim, {d.state, d.selection, d.afcs});
   d.state.publish(cruise());
-  ControlsOut c;
+  SelectionOut c;
   c.hold_attitude = true;  // the automatic pilot flies: ignored
-  d.controls.publish(c);
+  d.selection.publish(c);
   task.step(tick(1, 2));
   tasks::AfcsOut out;
   d.afcs.read(out);
   EXPECT_FALSE(out.attitude);
   c.human_in_control = true;
-  d.controls.publish(c);
+  d.selection.publish(c);
   task.step(tick(3, 2));
   d.afcs.read(out);
   EXPECT_TRUE(out.attitude);
 }
 
-TEST(AutopilotTask, FliesThePilotModelOrHoldsTheTrimHandsOff) {
+TEST(PilotTask, FliesThePilotModelOrHoldsTheTrimHandsOff) {
   const pilot::Params p;
   pilot::Trim trim;
   trim.stick = kTrim;
   tasks::DataPath d;
-  tasks::AutopilotTask off(p, trim, false, {d.state, d.pilot});
+  tasks::PilotTask off(p, trim, false, {d.state, d.pilot});
   d.state.publish(cruise());
   off.step(tick(5, 8));
   tasks::PilotOut po;
@@ -128,15 +128,15 @@ TEST(AutopilotTask, FliesThePilotModelOrHoldsTheTrimHandsOff) {
   EXPECT_EQ(po.seq, 1u);
 
   tasks::DataPath d2;
-  tasks::AutopilotTask on(p, trim, true, {d2.state, d2.pilot});
+  tasks::PilotTask on(p, trim, true, {d2.state, d2.pilot});
   d2.state.publish(cruise());
   on.step(tick(5, 8));
   ASSERT_NE(d2.pilot.read(po), 0u);
   pilot::State st;
-  const pilot::Command c = pilot::step(p, trim, st, tasks::AutopilotTask::situation(cruise()), 8 * kDt);
+  const pilot::Command c = pilot::step(p, trim, st, tasks::PilotTask::situation(cruise()), 8 * kDt);
   EXPECT_EQ(po.stick, c.stick);
   EXPECT_EQ(po.phase, static_cast<int>(c.phase));
-  EXPECT_FALSE(tasks::AutopilotTask::situation(cruise()).landing_period) << "amber is not a landing period";
+  EXPECT_FALSE(tasks::PilotTask::situation(cruise()).landing_period) << "amber is not a landing period";
 }
 
 TEST(VisualTask, TheFrameCarriesThePilotsSticksInTheProtocolsSignsAndTheCue) {
@@ -232,13 +232,13 @@ TEST(LoadingTask, TheSpringCentreFollowsTheAfcsTrimAndTheHumansTrimRelease) {
   config::LoadingConfig c;
   tasks::DataPath d;
   // Spring-centred sticks (additive trim).
-  tasks::LoadingTask task(c, kDt, false, false, kTrim, {d.afcs, d.controls, d.loader_inceptor, d.loading_report});
+  tasks::LoadingTask task(c, kDt, false, false, kTrim, {d.afcs, d.selection, d.loader_inceptor, d.loading_report});
   tasks::AfcsOut ao;
   ao.trim = {0.01, 0.02, 0.03, 0.0};
   d.afcs.publish(ao);
-  ControlsOut ctl;
+  SelectionOut ctl;
   ctl.stick = {0.1, 0.2, 0.5, 0.0};
-  d.controls.publish(ctl);
+  d.selection.publish(ctl);
   task.step(tick(1, task.divisor()));
   tasks::LoadingReport r;
   ASSERT_NE(d.loading_report.read(r), 0u);
@@ -251,12 +251,12 @@ TEST(LoadingTask, TheSpringCentreFollowsTheAfcsTrimAndTheHumansTrimRelease) {
   // A human flying: the start's trim position, moved to the stick while the
   // force-trim release is held.
   ctl.human_in_control = true;
-  d.controls.publish(ctl);
+  d.selection.publish(ctl);
   task.step(tick(3, task.divisor()));
   d.loading_report.read(r);
   EXPECT_NEAR(r.trim_command_m[0], kTrim[0] * 0.12, 1e-12);
   ctl.trim_release = true;
-  d.controls.publish(ctl);
+  d.selection.publish(ctl);
   task.step(tick(5, task.divisor()));
   d.loading_report.read(r);
   EXPECT_NEAR(r.trim_command_m[0], 0.1 * 0.12, 1e-12);
@@ -286,7 +286,7 @@ struct DynamicsRig {
   }
   tasks::DynamicsTask task(const rt::Latest<hal::InceptorSample>* loader) {
     return tasks::DynamicsTask(setup, {heli, contact, ship}, trim.state, pilot_trim, 0,
-                               {d.pilot, d.afcs, nullptr, loader, d.controls, d.state, d.mission, recorder});
+                               {d.pilot, d.afcs, nullptr, loader, d.selection, d.state, d.mission, recorder});
   }
 };
 }  // namespace
@@ -305,8 +305,8 @@ TEST(DynamicsTask, FliesTheAutomaticPilotsStickThroughTheAfcsMixAndPublishesEver
   rig.d.afcs.publish(ao);
   task.step(tick(0));
 
-  ControlsOut c;
-  ASSERT_NE(rig.d.controls.read(c), 0u);
+  SelectionOut c;
+  ASSERT_NE(rig.d.selection.read(c), 0u);
   EXPECT_EQ(c.stick, po.stick);
   EXPECT_FALSE(c.human_in_control);
   SimState s;
@@ -338,8 +338,8 @@ TEST(DynamicsTask, WithTheAutomaticPilotOffTheLoadersSticksFly) {
   is.buttons = hal::button_bit(hal::Button::kTrimRelease);
   loader.publish(is);
   task.step(tick(0));
-  ControlsOut c;
-  ASSERT_NE(rig.d.controls.read(c), 0u);
+  SelectionOut c;
+  ASSERT_NE(rig.d.selection.read(c), 0u);
   EXPECT_TRUE(c.human_in_control);
   EXPECT_EQ(c.stick[2], static_cast<double>(0.61f));
   EXPECT_EQ(c.stick[0], rig.pilot_trim.stick[0]) << "an axis without input keeps the trim position";

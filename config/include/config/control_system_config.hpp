@@ -1,6 +1,6 @@
 #pragma once
 // Reader of an aircraft file's [control_system] (keys and units:
-// config/aircraft/README.md) into controls::ControlSystemParams. The delays
+// config/aircraft/README.md) into control_system::ControlSystemParams. The delays
 // are whole ticks of the executive's step, so the reader works in two
 // stages: read_control_system validates everything it can without the step
 // (and marks the keys read, so Document::finish accepts them);
@@ -12,20 +12,20 @@
 #include <string>
 
 #include "config/toml_reader.hpp"
-#include "controls/control_system.hpp"
+#include "control_system/control_system.hpp"
 #include "heli/params.hpp"
 
 namespace hsim::config {
 
 struct ControlSystemSpec {
-  controls::ControlSystemParams params;  // the delays' tick counts not yet set
+  control_system::ControlSystemParams params;  // the delays' tick counts not yet set
   double inceptor_delay_s = 0.0;
   double actuator_delay_s = 0.0;
   std::string file;
   std::int64_t inceptor_delay_line = 0, actuator_delay_line = 0;
   // The parameters at step dt_s; throws ConfigError when a delay is not a
   // whole number of ticks of dt_s.
-  controls::ControlSystemParams at_step(double dt_s) const;
+  control_system::ControlSystemParams at_step(double dt_s) const;
 };
 
 // Empty when the file has no [control_system]: the blades get the rigging's

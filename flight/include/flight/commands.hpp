@@ -54,7 +54,7 @@ enum class Failure : std::uint8_t {
 };
 const char* to_string(Failure f) noexcept;
 
-// The failures in force (the dynamics task's; SimState and ControlsOut carry them).
+// The failures in force (the dynamics task's; SimState and SelectionOut carry them).
 struct FailureState {
   std::uint32_t engines = 0;   // bit i: engine i+1 failed
   bool sas = false;

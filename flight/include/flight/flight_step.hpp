@@ -10,7 +10,7 @@
 //                                              flies, the takeover and its fade,
 //                                              a failed axis held, the
 //                                              inceptors' transport delay
-//                                              -> ControlsOut (the `controls` channel)
+//                                              -> SelectionOut (the `selection` channel)
 //   advance(afcs)                           3. control path: AFCS mix, rigging,
 //                                              the control system's actuators
 //                                           4. environment: the ship and its
@@ -34,7 +34,7 @@
 #include "airwake/ship_airwake.hpp"
 #include "contact/contact_model.hpp"
 #include "contact/landing_metrics.hpp"
-#include "controls/control_system.hpp"
+#include "control_system/control_system.hpp"
 #include "flight/instructed.hpp"
 #include "flight/messages.hpp"
 #include "flight/test_hooks.hpp"
@@ -57,7 +57,7 @@ struct FlightParams {
   const ship::Params& ship;
   const afcs::Params& afcs;
   std::span<const contact::LegParams> gear;
-  const controls::ControlSystemParams* control_system = nullptr;  // null: the rigging's angles go to the rotor
+  const control_system::ControlSystemParams* control_system = nullptr;  // null: the rigging's angles go to the rotor
   mission::SelectionParams selection;
   mission::JudgeParams judge;
   double wind_from_deg = 0.0, wind_speed_kt = 0.0;  // the scenario's wind at the start
@@ -93,8 +93,8 @@ class FlightStep {
 
   // Stages 1 and 2, at simulated tick `tick` of `dt_s` (the executive's
   // tick). `cockpit`: null without inceptors. The result is what the
-  // `controls` channel carries.
-  ControlsOut select_controls(std::uint64_t tick, double dt_s, const PilotOut& pilot,
+  // `selection` channel carries.
+  SelectionOut select_controls(std::uint64_t tick, double dt_s, const PilotOut& pilot,
                               const CockpitSample* cockpit) noexcept;
   // Whether the cockpit's sample (not the automatic pilot's) flies this step
   // (after select_controls).
@@ -164,7 +164,7 @@ class FlightStep {
   std::size_t wheel_count_ = 0;
   // The control system, if the aircraft has one; put at rest where the
   // first step after the start or a restart asks (no transient from trim).
-  std::optional<controls::ControlSystem> control_system_;
+  std::optional<control_system::ControlSystem> control_system_;
   bool control_system_at_rest_ = false;
   // This tick's, between select_controls and advance.
   std::uint64_t tick_ = 0;

@@ -2,7 +2,7 @@
 // What one flight step reads and writes, as the channels carry them (plain,
 // trivially copyable, with the sequence numbers and timestamps of the data
 // they were computed from): the automatic pilot's stick (PilotOut), the
-// control selection's output (ControlsOut), the AFCS computer's commands
+// control selection's output (SelectionOut), the AFCS computer's commands
 // (AfcsOut) and the state of the whole simulation (SimState). Who publishes
 // each and who reads it: tasks/data_path.hpp.
 #include <array>
@@ -129,7 +129,7 @@ static_assert(std::is_trivially_copyable_v<PilotOut>);
 // The control selection of the dynamics step (mission::ControlSelector):
 // the stick the step flew and, while a human flies, the cockpit's trim
 // buttons and fail-safe, for the AFCS and the control loader.
-struct ControlsOut {
+struct SelectionOut {
   std::uint64_t tick = 0;              // of the dynamics step
   std::array<double, 4> stick{0.0, 0.0, 0.5, 0.0};  // normalised, before the AFCS
   bool human_in_control = false;       // the automatic pilot is off or was taken over
@@ -139,7 +139,7 @@ struct ControlsOut {
   std::uint32_t afcs_modes = 0;        // the IOS's AFCS modes (AfcsBits, with kAfcsSetByIos); 0: the scenario's
   bool afcs_failed = false;            // an instructor's SAS failure: the AFCS computer gives nothing
 };
-static_assert(std::is_trivially_copyable_v<ControlsOut>);
+static_assert(std::is_trivially_copyable_v<SelectionOut>);
 
 // What the AFCS computer commands (SAS task).
 struct AfcsOut {

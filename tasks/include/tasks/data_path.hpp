@@ -7,7 +7,7 @@
 // The stick has one owner per stage, in one direction:
 //
 //   inceptors (I/O thread) ---+
-//   loader_inceptor (loading) +--> control selection --controls--> SAS (AFCS) --afcs--+
+//   loader_inceptor (loading) +--> control selection --selection--> SAS (AFCS) --afcs--+
 //   pilot (autopilot) --------+    (first stage of the      |                          v
 //                                   dynamics step)          +-- the selected stick --> mix -> rigging -> rotor
 //
@@ -32,7 +32,7 @@ namespace hsim::tasks {
 struct DataPath {
   rt::Latest<PilotOut> pilot;
   rt::Latest<hal::InceptorSample> loader_inceptor;
-  rt::Latest<ControlsOut> controls;
+  rt::Latest<SelectionOut> selection;
   rt::Latest<AfcsOut> afcs;
   rt::Latest<SimState> state;
   rt::Latest<MissionStatus> mission;
@@ -54,7 +54,7 @@ inline constexpr std::array kChannels = std::to_array<ChannelInfo>({
     {"pilot", "PilotOut", "autopilot", "dynamics (control selection)", "every 8 ticks (20.8 ms)"},
     {"inceptors", "hal::InceptorSample", "the rig's I/O thread (app/inceptor_run)", "dynamics (control selection)", "as the devices report"},
     {"loader_inceptor", "hal::InceptorSample", "loading", "dynamics (control selection)", "the loading task's (default every 2 ticks)"},
-    {"controls", "ControlsOut", "dynamics (control selection)", "sas, loading", "every tick"},
+    {"selection", "SelectionOut", "dynamics (control selection)", "sas, loading", "every tick"},
     {"afcs", "AfcsOut", "sas", "dynamics (mix), loading", "every 2 ticks"},
     {"state", "SimState", "dynamics", "sas, autopilot, visual, motion, app", "every tick (2.6 ms)"},
     {"mission", "MissionStatus", "dynamics (mission judge)", "app", "every 8 ticks and at the end"},

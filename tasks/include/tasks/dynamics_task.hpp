@@ -5,7 +5,7 @@
 //
 //   subscribe  pilot, inceptors (the rig's sample completed with the control
 //              loader's), afcs
-//   call       FlightStep::select_controls -> publish `controls`;
+//   call       FlightStep::select_controls -> publish `selection`;
 //              FlightStep::advance -> publish `state`, a history row every
 //              record_every_ticks, `mission` every kMissionEvery ticks and at
 //              the end (stopping the executive then)
@@ -41,7 +41,7 @@ class DynamicsTask final : public rt::Task {
     const rt::Latest<AfcsOut>& afcs_sub;
     const rt::Latest<hal::InceptorSample>* inceptors_sub;        // the rig's I/O thread; null: none
     const rt::Latest<hal::InceptorSample>* loader_inceptor_sub;  // the control loader's sticks; null: none
-    rt::Latest<ControlsOut>& controls_pub;
+    rt::Latest<SelectionOut>& selection_pub;
     rt::Latest<SimState>& state_pub;
     rt::Latest<MissionStatus>& mission_pub;
     HistoryRecorder& history_pub;

@@ -23,7 +23,7 @@ class LoadingTask final : public rt::Task {
  public:
   struct Io {
     const rt::Latest<AfcsOut>& afcs_sub;
-    const rt::Latest<ControlsOut>& controls_sub;
+    const rt::Latest<SelectionOut>& selection_sub;
     rt::Latest<hal::InceptorSample>& loader_inceptor_pub;
     rt::Latest<LoadingReport>& loading_report_pub;
   };

@@ -17,7 +17,7 @@ namespace hsim::tasks {
 
 // The flight step's messages (flight/messages.hpp), carried by the channels.
 using flight::AfcsOut;
-using flight::ControlsOut;
+using flight::SelectionOut;
 using flight::PilotOut;
 using flight::reciprocal_deg;
 using flight::SeaSummary;

@@ -43,9 +43,9 @@ struct ScheduleRow {
 
 // Each task's file defines these (the table below names them).
 std::unique_ptr<rt::Task> make_dynamics_task(TaskParts&);
-std::unique_ptr<rt::Task> make_sas_task(TaskParts&);
+std::unique_ptr<rt::Task> make_afcs_task(TaskParts&);
 std::unique_ptr<rt::Task> make_visual_task(TaskParts&);
-std::unique_ptr<rt::Task> make_autopilot_task(TaskParts&);
+std::unique_ptr<rt::Task> make_pilot_task(TaskParts&);
 std::unique_ptr<rt::Task> make_motion_task(TaskParts&);
 std::unique_ptr<rt::Task> make_loading_task(TaskParts&);
 bool visual_task_present(const SimSetup&);   // a visual destination is configured
@@ -65,9 +65,9 @@ std::uint32_t loading_task_divisor(const SimSetup&);  // from the [loading.link]
 inline constexpr std::array kSchedule = std::to_array<ScheduleRow>({
     //  id                   name        divisor offset budget_us  policy                 model  present               divisor                make
     {TaskId::kDynamics,  {"dynamics",  1, 0, 400, OverrunPolicy::kRunLate},      true,  nullptr,               nullptr,               &make_dynamics_task},
-    {TaskId::kSas,       {"sas",       2, 1, 100, OverrunPolicy::kSkipToLatest}, true,  nullptr,               nullptr,               &make_sas_task},
+    {TaskId::kSas,       {"sas",       2, 1, 100, OverrunPolicy::kSkipToLatest}, true,  nullptr,               nullptr,               &make_afcs_task},
     {TaskId::kVisual,    {"visual",    6, 0, 300, OverrunPolicy::kSkipToLatest}, false, &visual_task_present,  &visual_task_divisor,  &make_visual_task},
-    {TaskId::kAutopilot, {"autopilot", 8, 5, 300, OverrunPolicy::kSkipToLatest}, true,  nullptr,               nullptr,               &make_autopilot_task},
+    {TaskId::kAutopilot, {"autopilot", 8, 5, 300, OverrunPolicy::kSkipToLatest}, true,  nullptr,               nullptr,               &make_pilot_task},
     {TaskId::kMotion,    {"motion",    2, 1, 100, OverrunPolicy::kSkipToLatest}, false, &motion_task_present,  &motion_task_divisor,  &make_motion_task},
     {TaskId::kLoading,   {"loading",   2, 1, 100, OverrunPolicy::kSkipToLatest}, false, &loading_task_present, &loading_task_divisor, &make_loading_task},
 });

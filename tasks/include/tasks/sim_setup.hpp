@@ -12,7 +12,7 @@
 #include "config/motion_config.hpp"
 #include "config/scenario_config.hpp"
 #include "contact/contact_model.hpp"
-#include "controls/control_system.hpp"
+#include "control_system/control_system.hpp"
 #include "hal/inceptors/inceptor_sample.hpp"
 #include "hal/visual/visual_geodesy.hpp"
 #include "hal/visual/visual_link.hpp"
@@ -36,7 +36,7 @@ struct SimSetup {
   std::shared_ptr<const config::AirwakeFile> airwake;
   // The aircraft file's [control_system] (actuators, delays, swashplate),
   // or none: the blades get the rigging's angles directly.
-  std::optional<controls::ControlSystemParams> control_system;
+  std::optional<control_system::ControlSystemParams> control_system;
   afcs::Params afcs;
   afcs::ModeRequest afcs_modes;
   pilot::Params pilot;

@@ -1,4 +1,4 @@
-#include "controls/actuator.hpp"
+#include "control_system/actuator.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <Eigen/Core>
 #include <unsupported/Eigen/MatrixFunctions>
 
-namespace hsim::controls {
+namespace hsim::control_system {
 
 common::Validation ActuatorParams::validate() const {
   using common::ParamError;
@@ -71,4 +71,4 @@ double Actuator::step(double u) noexcept {
   return x_;
 }
 
-}  // namespace hsim::controls
+}  // namespace hsim::control_system

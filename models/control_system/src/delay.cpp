@@ -1,9 +1,9 @@
-#include "controls/delay.hpp"
+#include "control_system/delay.hpp"
 
 #include <cmath>
 #include <cstdio>
 
-namespace hsim::controls {
+namespace hsim::control_system {
 
 bool delay_ticks(double delay_s, double dt_s, std::size_t& ticks, std::string& why) {
   char buf[200];
@@ -24,4 +24,4 @@ bool delay_ticks(double delay_s, double dt_s, std::size_t& ticks, std::string& w
   return true;
 }
 
-}  // namespace hsim::controls
+}  // namespace hsim::control_system

@@ -12,13 +12,13 @@
 
 namespace hsim::tasks {
 
-class AutopilotTask final : public rt::Task, public Restartable {
+class PilotTask final : public rt::Task, public Restartable {
  public:
   struct Io {
     const rt::Latest<SimState>& state_sub;
     rt::Latest<PilotOut>& pilot_pub;
   };
-  AutopilotTask(const pilot::Params& params, const pilot::Trim& trim, bool flies, Io io) noexcept
+  PilotTask(const pilot::Params& params, const pilot::Trim& trim, bool flies, Io io) noexcept
       : params_(params), trim_(trim), flies_(flies), io_(io) {}
 
   // Flies when the scenario says so, or once the IOS engaged it

@@ -15,11 +15,11 @@
 #include <cstdint>
 
 #include "common/param_error.hpp"
-#include "controls/actuator.hpp"
-#include "controls/delay.hpp"
-#include "controls/swashplate.hpp"
+#include "control_system/actuator.hpp"
+#include "control_system/delay.hpp"
+#include "control_system/swashplate.hpp"
 
-namespace hsim::controls {
+namespace hsim::control_system {
 
 struct BladePitch {
   CyclicPitch main;
@@ -71,4 +71,4 @@ class ControlSystem {
   std::uint8_t rate_limited_ = 0, at_stop_ = 0;
 };
 
-}  // namespace hsim::controls
+}  // namespace hsim::control_system

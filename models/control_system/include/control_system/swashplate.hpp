@@ -22,7 +22,7 @@
 
 #include "common/param_error.hpp"
 
-namespace hsim::controls {
+namespace hsim::control_system {
 
 struct CyclicPitch {
   double theta0_rad = 0.0;
@@ -56,4 +56,4 @@ class Swashplate {
   double cos_g_ = 1.0, sin_g_ = 0.0;
 };
 
-}  // namespace hsim::controls
+}  // namespace hsim::control_system

@@ -15,7 +15,7 @@
 
 #include "common/param_error.hpp"
 
-namespace hsim::controls {
+namespace hsim::control_system {
 
 struct ActuatorParams {
   double natural_frequency_radps = 50.0;
@@ -57,4 +57,4 @@ class Actuator {
   std::uint64_t rate_limited_steps_ = 0;
 };
 
-}  // namespace hsim::controls
+}  // namespace hsim::control_system

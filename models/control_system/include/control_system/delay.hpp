@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-namespace hsim::controls {
+namespace hsim::control_system {
 
 template <class T>
 class TickDelay {
@@ -35,4 +35,4 @@ class TickDelay {
 // most 10 s).
 bool delay_ticks(double delay_s, double dt_s, std::size_t& ticks, std::string& why);
 
-}  // namespace hsim::controls
+}  // namespace hsim::control_system

@@ -1,9 +1,9 @@
-#include "tasks/sas_task.hpp"
+#include "tasks/afcs_task.hpp"
 #include "tasks/task_parts.hpp"
 
 namespace hsim::tasks {
 
-SasTask::SasTask(const afcs::Params& params, const afcs::ModeRequest& modes, const std::array<double, 4>& trim_stick,
+AfcsTask::AfcsTask(const afcs::Params& params, const afcs::ModeRequest& modes, const std::array<double, 4>& trim_stick,
                  Io io) noexcept
     : params_(params), modes_(modes), trim_stick_(trim_stick), io_(io) {
   afcs::PilotInput pin;
@@ -11,7 +11,7 @@ SasTask::SasTask(const afcs::Params& params, const afcs::ModeRequest& modes, con
   st_ = afcs::initial_state(params_, pin, afcs::Sensors{});
 }
 
-afcs::Sensors SasTask::sensors(const SimState& s) noexcept {
+afcs::Sensors AfcsTask::sensors(const SimState& s) noexcept {
   afcs::Sensors sen;
   sen.roll_rad = s.roll_rad;
   sen.pitch_rad = s.pitch_rad;
@@ -27,25 +27,25 @@ afcs::Sensors SasTask::sensors(const SimState& s) noexcept {
   return sen;
 }
 
-void SasTask::restart(const Restart& r) noexcept {
+void AfcsTask::restart(const Restart& r) noexcept {
   trim_stick_ = r.trim.stick;
   afcs::PilotInput pin;
   pin.stick = trim_stick_;
   st_ = afcs::initial_state(params_, pin, afcs::Sensors{});
 }
 
-afcs::ModeRequest SasTask::modes_of(std::uint32_t bits) noexcept {
+afcs::ModeRequest AfcsTask::modes_of(std::uint32_t bits) noexcept {
   afcs::ModeRequest m;
   for (const AfcsModeName& n : kAfcsModeNames) m.*n.mode = (bits & n.bit) != 0;
   return m;
 }
 
-void SasTask::step(const rt::TickContext& ctx) noexcept {
+void AfcsTask::step(const rt::TickContext& ctx) noexcept {
   SimState s;
   if (io_.state_sub.read(s) == 0) return;
-  ControlsOut c;
+  SelectionOut c;
   c.stick = trim_stick_;
-  io_.controls_sub.read(c);
+  io_.selection_sub.read(c);
   // The AFCS sees the stick as the dynamics step flew it; while a human
   // flies, also the cyclic's force-trim release and beep trim, and the
   // inceptor fail-safe "hold_attitude" engages the attitude hold.
@@ -80,9 +80,9 @@ void SasTask::step(const rt::TickContext& ctx) noexcept {
   io_.afcs_pub.publish(ao);
 }
 
-std::unique_ptr<rt::Task> make_sas_task(TaskParts& p) {
-  return std::make_unique<SasTask>(p.setup.afcs, p.setup.afcs_modes, p.trim.stick,
-                                   SasTask::Io{p.data.state, p.data.controls, p.data.afcs});
+std::unique_ptr<rt::Task> make_afcs_task(TaskParts& p) {
+  return std::make_unique<AfcsTask>(p.setup.afcs, p.setup.afcs_modes, p.trim.stick,
+                                   AfcsTask::Io{p.data.state, p.data.selection, p.data.afcs});
 }
 
 }  // namespace hsim::tasks

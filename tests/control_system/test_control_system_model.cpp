@@ -1,4 +1,4 @@
-// The control system's parts (models/controls): the servo actuator against
+// The control system's parts (models/control_system): the servo actuator against
 // its closed forms, its rate limit and stops, whole-tick transport delays,
 // and the swashplate's mixing geometry with its phase angle.
 #include <gtest/gtest.h>
@@ -8,13 +8,13 @@
 #include <numbers>
 #include <vector>
 
-#include "controls/actuator.hpp"
-#include "controls/control_system.hpp"
-#include "controls/delay.hpp"
-#include "controls/swashplate.hpp"
+#include "control_system/actuator.hpp"
+#include "control_system/control_system.hpp"
+#include "control_system/delay.hpp"
+#include "control_system/swashplate.hpp"
 #include "rt/alloc_counter.hpp"
 
-namespace hsim::controls {
+namespace hsim::control_system {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
@@ -320,4 +320,4 @@ TEST(ControlSystem, SaysWhichActuatorIsWrong) {
 }
 
 }  // namespace
-}  // namespace hsim::controls
+}  // namespace hsim::control_system

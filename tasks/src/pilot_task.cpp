@@ -1,9 +1,9 @@
-#include "tasks/autopilot_task.hpp"
+#include "tasks/pilot_task.hpp"
 #include "tasks/task_parts.hpp"
 
 namespace hsim::tasks {
 
-pilot::Situation AutopilotTask::situation(const SimState& s) noexcept {
+pilot::Situation PilotTask::situation(const SimState& s) noexcept {
   pilot::Situation sit;
   // The pilot flies relative to the ship's mean deck, not its heaving
   // and rolling surface (the deck motion is what the landing period is for).
@@ -27,7 +27,7 @@ pilot::Situation AutopilotTask::situation(const SimState& s) noexcept {
   return sit;
 }
 
-void AutopilotTask::step(const rt::TickContext& ctx) noexcept {
+void PilotTask::step(const rt::TickContext& ctx) noexcept {
   SimState s;
   if (io_.state_sub.read(s) == 0) return;
   PilotOut po;
@@ -45,9 +45,9 @@ void AutopilotTask::step(const rt::TickContext& ctx) noexcept {
   io_.pilot_pub.publish(po);
 }
 
-std::unique_ptr<rt::Task> make_autopilot_task(TaskParts& p) {
-  return std::make_unique<AutopilotTask>(p.setup.pilot, p.trim, p.setup.scenario.autopilot,
-                                         AutopilotTask::Io{p.data.state, p.data.pilot});
+std::unique_ptr<rt::Task> make_pilot_task(TaskParts& p) {
+  return std::make_unique<PilotTask>(p.setup.pilot, p.trim, p.setup.scenario.autopilot,
+                                         PilotTask::Io{p.data.state, p.data.pilot});
 }
 
 }  // namespace hsim::tasks

@@ -1,8 +1,8 @@
-#include "controls/control_system.hpp"
+#include "control_system/control_system.hpp"
 
 #include <string>
 
-namespace hsim::controls {
+namespace hsim::control_system {
 
 common::Validation ControlSystemParams::validate() const {
   if (auto e = swashplate.validate()) return e->within("swashplate");
@@ -55,4 +55,4 @@ std::array<std::uint64_t, 4> ControlSystem::rate_limited_steps() const noexcept 
           tail_.rate_limited_steps()};
 }
 
-}  // namespace hsim::controls
+}  // namespace hsim::control_system

@@ -1,11 +1,11 @@
-#include "controls/swashplate.hpp"
+#include "control_system/swashplate.hpp"
 
 #include <cmath>
 #include <numbers>
 
 #include <Eigen/LU>
 
-namespace hsim::controls {
+namespace hsim::control_system {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
@@ -57,4 +57,4 @@ CyclicPitch Swashplate::blade_pitch(const std::array<double, 3>& h_m) const noex
   return {k * c(0), k * (c(1) * cos_g_ + c(2) * sin_g_), k * (c(2) * cos_g_ - c(1) * sin_g_)};
 }
 
-}  // namespace hsim::controls
+}  // namespace hsim::control_system

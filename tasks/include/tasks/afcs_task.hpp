@@ -13,14 +13,14 @@
 
 namespace hsim::tasks {
 
-class SasTask final : public rt::Task, public Restartable {
+class AfcsTask final : public rt::Task, public Restartable {
  public:
   struct Io {
     const rt::Latest<SimState>& state_sub;
-    const rt::Latest<ControlsOut>& controls_sub;
+    const rt::Latest<SelectionOut>& selection_sub;
     rt::Latest<AfcsOut>& afcs_pub;
   };
-  SasTask(const afcs::Params& params, const afcs::ModeRequest& modes, const std::array<double, 4>& trim_stick,
+  AfcsTask(const afcs::Params& params, const afcs::ModeRequest& modes, const std::array<double, 4>& trim_stick,
           Io io) noexcept;
 
   void step(const rt::TickContext& ctx) noexcept override;

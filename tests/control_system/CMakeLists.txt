@@ -1,0 +1,1 @@
+hsim_test(test_control_system_model LABEL unit SOURCES test_control_system_model.cpp LIBS hsim_models_control_system hsim_alloc_counter)
