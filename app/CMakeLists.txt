@@ -1,22 +1,31 @@
 # app/: the `hsim` command, the composition root. May include everything.
-# Every cmd_*.cpp is one subcommand (it registers itself).
-file(GLOB _cmd_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/campaign/*.cpp
+# hsim_app is the library of every subcommand (each cmd_*.cpp registers
+# itself, commands.hpp) and of what they share: the run's reports, the
+# campaign, the instructor's station. It is an OBJECT library so that every
+# registration is linked; `hsim` is main.cpp over it, and tests/app links it
+# for unit tests of the command parsing, the campaign merge and the reports.
+file(GLOB _app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/campaign/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/ios/*.cpp)
+list(REMOVE_ITEM _app_sources ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 if(NOT HSIM_BUILD_VIEWER)
-  list(REMOVE_ITEM _cmd_sources ${CMAKE_CURRENT_SOURCE_DIR}/cmd_view.cpp)
+  list(REMOVE_ITEM _app_sources ${CMAKE_CURRENT_SOURCE_DIR}/cmd_view.cpp)
 endif()
-add_executable(hsim ${_cmd_sources})
-target_include_directories(hsim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(hsim PRIVATE hsim_tasks hsim_hal hsim_config hsim_rt CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
-                                   PkgConfig::HTTPLIB)
+add_library(hsim_app OBJECT ${_app_sources})
+target_include_directories(hsim_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(hsim_app PUBLIC hsim_tasks hsim_hal hsim_config hsim_rt CLI11::CLI11 fmt::fmt
+                                      nlohmann_json::nlohmann_json PkgConfig::HTTPLIB)
 if(TARGET hsim_viewer)
-  target_link_libraries(hsim PRIVATE hsim_viewer)
+  target_link_libraries(hsim_app PUBLIC hsim_viewer)
 endif()
 foreach(_m IN ITEMS heli ship contact afcs pilot motion loading control_system hq)
   if(TARGET hsim_models_${_m})
-    target_link_libraries(hsim PRIVATE hsim_models_${_m})
+    target_link_libraries(hsim_app PUBLIC hsim_models_${_m})
   endif()
 endforeach()
+hsim_defaults(hsim_app)
+
+add_executable(hsim main.cpp)
+target_link_libraries(hsim PRIVATE hsim_app)
 hsim_defaults(hsim)
 
 # The instructor's page, compiled in (app/ios/page.html -> ios/ios_page.hpp):

@@ -107,136 +107,171 @@ void live_status(const rt::Executive& ex, void* user) {
                std::hypot(s.rel_pos_m[0], s.rel_pos_m[1]), static_cast<unsigned long long>(misses), worst_us);
 }
 
-void run(const Options& o) {
-  exit_with_parent(o.parent_pid);
+// What a run is made of, checked before anything runs: a bad file, rig or
+// option is an error that names file, line and key.
+struct RunPlan {
+  LoadedSetup setup;
+  config::RigFile rig_file;
+  std::string rig_path;
+  bool fast = false;
+  std::optional<IosOptions> ios;  // the instructor's page
+  std::string dir;                // the report
+};
+
+RunPlan plan_run(const Options& o) {
   std::vector<std::string> overrides = o.set;
   if (o.seed >= 0) overrides.push_back(fmt::format("scenario.seed={}", o.seed));
   if (o.duration_s > 0) overrides.push_back(fmt::format("mission.duration_s={}", o.duration_s));
   const std::string scenario = o.scenario.empty() ? config::default_scenario_path() : o.scenario;
-  LoadedSetup setup = load_setup(scenario, overrides);
-  // The rig is validated before anything runs: a bad file is an error that
-  // names file, line and key.
-  const std::string rig_path = o.rig.empty() ? setup.sim.scenario.resolve(setup.sim.scenario.rig_file) : o.rig;
-  const config::RigFile rig_file = config::load_rig_file(rig_path);
-  const hal::RigSpec& rig = rig_file.inceptors;
+  RunPlan p{load_setup(scenario, overrides), {}, {}, o.fast && !o.realtime, {}, {}};
+  LoadedSetup& setup = p.setup;
+  p.rig_path = o.rig.empty() ? setup.sim.scenario.resolve(setup.sim.scenario.rig_file) : o.rig;
+  p.rig_file = config::load_rig_file(p.rig_path);
   if (!o.rt.empty() && !rt::parse_rt_policy(o.rt, setup.executive.rt)) {
     throw std::runtime_error("--rt must be off, try or require");
   }
-  const bool fast = o.fast && !o.realtime;
-  // The instructor's page: checked before anything runs. The token from
-  // the command line, else the rig file's [ios] token.
-  std::optional<IosOptions> ios_options;
+  // The token from the command line, else the rig file's [ios] token.
   if (!o.ios.empty()) {
-    if (fast) throw std::runtime_error("--ios needs the real clock (it cannot steer a --fast run)");
-    ios_options = parse_ios_address(o.ios);
-    ios_options->token = o.ios_token.empty() ? rig_file.ios_token : o.ios_token;
+    if (p.fast) throw std::runtime_error("--ios needs the real clock (it cannot steer a --fast run)");
+    p.ios = parse_ios_address(o.ios);
+    p.ios->token = o.ios_token.empty() ? p.rig_file.ios_token : o.ios_token;
     if (!o.ios_token.empty() && o.ios_token.size() < 8) throw std::runtime_error("--ios-token: at least 8 characters");
-    if (!is_loopback(ios_options->host) && ios_options->token.empty()) {
+    if (!is_loopback(p.ios->host) && p.ios->token.empty()) {
       throw std::runtime_error(fmt::format(
           "--ios {}: serving beyond this machine needs a token (--ios-token, or token in the rig file's [ios])", o.ios));
     }
   }
   // Motion platform and control loader, if the rig file has them; their
   // links are real-time only (a rig must not see virtual-time commands).
-  setup.sim.motion = rig_file.motion;
-  setup.sim.loading = rig_file.loading;
-  setup.sim.rig_links = !fast;
+  setup.sim.motion = p.rig_file.motion;
+  setup.sim.loading = p.rig_file.loading;
+  setup.sim.rig_links = !p.fast;
   for (const std::string& f : o.test_faults) {
     if (std::string err = tasks::parse_test_fault(f, setup.sim.test_faults); !err.empty()) {
       throw std::runtime_error(fmt::format("--test-fault {}: {}", f, err));
     }
   }
-  const std::string dir = o.report_dir.empty() ? timestamped_report_dir(setup.sim.scenario.name) : o.report_dir;
-  std::filesystem::create_directories(dir);
-
+  p.dir = o.report_dir.empty() ? timestamped_report_dir(setup.sim.scenario.name) : o.report_dir;
+  std::filesystem::create_directories(p.dir);
   // Visual output: the rig file's [visual] section (or the default), its
   // destinations replaced by --visual-to; none with --no-visual.
-  apply_visual(rig_file.visual.value_or(config::default_visual()), o.visual_to, setup.sim);
+  apply_visual(p.rig_file.visual.value_or(config::default_visual()), o.visual_to, setup.sim);
   if (o.no_visual) setup.sim.visual_link.destinations.clear();
-  if (!o.json && !o.quiet) {
-    std::cout << fmt::format("hsim run: {} ({})\n", setup.sim.scenario.name, setup.sim.scenario.description);
-    std::cout << fmt::format("  sea state {}, ship {:.0f} kt, {} approach, seed {}, {} clock, dt {:.3f} ms\n",
-                             setup.sim.scenario.sea_state, setup.sim.scenario.ship_speed_kt, setup.sim.scenario.approach,
-                             setup.sim.scenario.seed, fast ? "virtual (as fast as possible)" : "real-time",
-                             setup.sim.dt_s * 1e3);
-    std::cout << fmt::format("  rig {}: {} inceptor device(s){}{}\n", rig_path, rig.devices.size(),
-                             rig_file.motion ? fmt::format(", motion platform at {}:{}", rig_file.motion->output.host,
-                                                           rig_file.motion->output.port)
-                                             : "",
-                             rig_file.loading ? fmt::format(", control loader at {}:{}", rig_file.loading->link.host,
-                                                            rig_file.loading->link.port)
-                                              : "");
-    std::string visual;
-    for (const auto& d : setup.sim.visual_link.destinations) {
-      visual += fmt::format("{}{} -> {}:{}{}", visual.empty() ? "" : ", ", hal::to_string(d.protocol), d.host, d.port,
-                            d.every_frames > 1 ? fmt::format(" (1 frame in {})", d.every_frames) : "");
-    }
-    const hal::VisualOrigin& at = setup.sim.visual_origin;
-    std::cout << fmt::format("  visual: {}; world at {:.4f} {} {:.4f} {}, {}\n", visual.empty() ? "none" : visual,
-                             std::fabs(units::rad_to_deg(at.latitude_rad)), at.latitude_rad < 0 ? 'S' : 'N',
-                             std::fabs(units::rad_to_deg(at.longitude_rad)), at.longitude_rad < 0 ? 'W' : 'E',
-                             config::format_utc(at.utc_at_zero_s));
-    std::cout << "  trimming the start condition..." << std::flush;
+  return p;
+}
+
+void print_run_header(const RunPlan& p) {
+  const tasks::SimSetup& sim = p.setup.sim;
+  const config::RigFile& rf = p.rig_file;
+  std::cout << fmt::format("hsim run: {} ({})\n", sim.scenario.name, sim.scenario.description);
+  std::cout << fmt::format("  sea state {}, ship {:.0f} kt, {} approach, seed {}, {} clock, dt {:.3f} ms\n",
+                           sim.scenario.sea_state, sim.scenario.ship_speed_kt, sim.scenario.approach, sim.scenario.seed,
+                           p.fast ? "virtual (as fast as possible)" : "real-time", sim.dt_s * 1e3);
+  std::cout << fmt::format(
+      "  rig {}: {} inceptor device(s){}{}\n", p.rig_path, rf.inceptors.devices.size(),
+      rf.motion ? fmt::format(", motion platform at {}:{}", rf.motion->output.host, rf.motion->output.port) : "",
+      rf.loading ? fmt::format(", control loader at {}:{}", rf.loading->link.host, rf.loading->link.port) : "");
+  std::string visual;
+  for (const auto& d : sim.visual_link.destinations) {
+    visual += fmt::format("{}{} -> {}:{}{}", visual.empty() ? "" : ", ", hal::to_string(d.protocol), d.host, d.port,
+                          d.every_frames > 1 ? fmt::format(" (1 frame in {})", d.every_frames) : "");
   }
-  // On the real clock the rig's inceptors run on their I/O thread (SCHED_FIFO
-  // just above the dynamics task: it only reads and publishes); they fly when
-  // the automatic pilot is off, and their input age is reported either way.
-  std::unique_ptr<InceptorRun> inceptors;
-  if (!fast) {
-    const int prio = setup.executive.rt == rt::RtPolicy::kOff ? 0 : rt::kTopPriority + 1;
-    inceptors = std::make_unique<InceptorRun>(rig, prio, -1);
-    setup.sim.inceptors = &inceptors->latest();
-    setup.sim.inceptor_sources = inceptors->sources();
-    // Devices a human holds (not scripts or replays) can take over from the automatic pilot.
-    for (std::size_t d = 0; d < rig.devices.size() && d < hal::kMaxDevices; ++d) {
-      const hal::DeviceKind k = rig.devices[d].kind;
-      if (k != hal::DeviceKind::kScripted && k != hal::DeviceKind::kReplayCandump && k != hal::DeviceKind::kReplayEvdev) {
-        setup.sim.human_sources |= 1U << d;
-      }
+  const hal::VisualOrigin& at = sim.visual_origin;
+  std::cout << fmt::format("  visual: {}; world at {:.4f} {} {:.4f} {}, {}\n", visual.empty() ? "none" : visual,
+                           std::fabs(units::rad_to_deg(at.latitude_rad)), at.latitude_rad < 0 ? 'S' : 'N',
+                           std::fabs(units::rad_to_deg(at.longitude_rad)), at.longitude_rad < 0 ? 'W' : 'E',
+                           config::format_utc(at.utc_at_zero_s));
+  std::cout << "  trimming the start condition..." << std::flush;
+}
+
+// On the real clock the rig's inceptors run on their I/O thread (SCHED_FIFO
+// just above the dynamics task: it only reads and publishes); they fly when
+// the automatic pilot is off, and their input age is reported either way.
+std::unique_ptr<InceptorRun> start_inceptors(RunPlan& p) {
+  if (p.fast) return nullptr;
+  tasks::SimSetup& sim = p.setup.sim;
+  const hal::RigSpec& rig = p.rig_file.inceptors;
+  const int prio = p.setup.executive.rt == rt::RtPolicy::kOff ? 0 : rt::kTopPriority + 1;
+  auto inceptors = std::make_unique<InceptorRun>(rig, prio, -1);
+  sim.inceptors = &inceptors->latest();
+  sim.inceptor_sources = inceptors->sources();
+  // Devices a human holds (not scripts or replays) can take over from the automatic pilot.
+  for (std::size_t d = 0; d < rig.devices.size() && d < hal::kMaxDevices; ++d) {
+    const hal::DeviceKind k = rig.devices[d].kind;
+    if (k != hal::DeviceKind::kScripted && k != hal::DeviceKind::kReplayCandump && k != hal::DeviceKind::kReplayEvdev) {
+      sim.human_sources |= 1U << d;
     }
   }
+  return inceptors;
+}
+
+rt::ExecutiveOptions executive_options(const RunPlan& p, const Options& o) {
+  rt::ExecutiveOptions eo;
+  eo.tick_ns = p.setup.executive.tick_ns();
+  eo.rt_policy = p.setup.executive.rt;
+  eo.cpu = p.setup.executive.cpu;
+  eo.clock = p.fast ? rt::ClockKind::kVirtual : rt::ClockKind::kReal;
+  eo.job_timing = o.job_timing == "wall" ? rt::JobTiming::kWall : rt::JobTiming::kThreadCpu;
+  return eo;
+}
+
+void warn_if_not_realtime(const rt::Executive& e, void*) {
+  if (e.options().clock != rt::ClockKind::kReal || e.rt_status().realtime()) return;
+  for (const auto& p : e.rt_status().problems) std::fprintf(stderr, "hsim: WARNING: not real time: %s\n", p.c_str());
+}
+
+// What the run's report adds to the summary beyond the simulation's own.
+nlohmann::json run_extras(const RunPlan& p, const tasks::Simulation& sim, InceptorRun* inceptors,
+                          const RunEventLog* events, int ios_port, std::uint64_t frozen_ticks) {
+  nlohmann::json extra = nlohmann::json::object();
+  if (inceptors != nullptr) extra["inceptors"] = inceptors->report(sim);
+  if (events != nullptr) extra["events"] = {{"file", "events.jsonl"}, {"lines", events->lines()}};
+  if (p.ios) {
+    extra["ios"] = {{"address", fmt::format("{}:{}", p.ios->host, ios_port)},
+                    {"frozen_s", static_cast<double>(frozen_ticks) * p.setup.sim.dt_s},
+                    {"commands", events != nullptr ? events->ios_commands() : nlohmann::json::array()}};
+  }
+  return extra;
+}
+
+void run(const Options& o) {
+  exit_with_parent(o.parent_pid);
+  RunPlan p = plan_run(o);
+  const bool talk = !o.json && !o.quiet;
+  if (talk) print_run_header(p);
+  std::unique_ptr<InceptorRun> inceptors = start_inceptors(p);
+  LoadedSetup& setup = p.setup;
   tasks::Simulation sim(setup.sim);
-  if (!o.json && !o.quiet) {
-    std::cout << fmt::format(" {:.0f} kt, pitch {:.1f} deg, collective {:.2f}\n", setup.sim.scenario.ship_speed_kt + setup.sim.scenario.start_speed_kt,
+  if (talk) {
+    std::cout << fmt::format(" {:.0f} kt, pitch {:.1f} deg, collective {:.2f}\n",
+                             setup.sim.scenario.ship_speed_kt + setup.sim.scenario.start_speed_kt,
                              units::rad_to_deg(sim.trim().pitch_rad), sim.trim().pilot.collective);
   }
-  const auto schedule = sim.schedule();
-  rt::ExecutiveOptions eo;
-  eo.tick_ns = setup.executive.tick_ns();
-  eo.rt_policy = setup.executive.rt;
-  eo.cpu = setup.executive.cpu;
-  eo.clock = fast ? rt::ClockKind::kVirtual : rt::ClockKind::kReal;
-  eo.job_timing = o.job_timing == "wall" ? rt::JobTiming::kWall : rt::JobTiming::kThreadCpu;
-  rt::Executive ex(schedule, eo);
+  rt::Executive ex(sim.schedule(), executive_options(p, o));
   sim.attach(&ex);
   RunLife life;
-  Live live{&sim, inceptors.get(), &setup, &dir, &life};
+  Live live{&sim, inceptors.get(), &setup, &p.dir, &life};
   ex.set_monitor(&live_status, &live);
-  ex.set_on_start(
-      [](const rt::Executive& e, void*) {
-        if (e.options().clock != rt::ClockKind::kReal || e.rt_status().realtime()) return;
-        for (const auto& p : e.rt_status().problems) std::fprintf(stderr, "hsim: WARNING: not real time: %s\n", p.c_str());
-      },
-      nullptr);
+  ex.set_on_start(&warn_if_not_realtime, nullptr);
   if (!o.no_history) {
-    if (std::string err = sim.start_recording(dir + "/history.csv"); !err.empty()) throw std::runtime_error(err);
+    if (std::string err = sim.start_recording(p.dir + "/history.csv"); !err.empty()) throw std::runtime_error(err);
     // Its columns, units and meanings, for tools (tasks/history.hpp).
-    write_atomically(dir + "/history-columns.json", history_columns_json().dump(2) + "\n");
+    write_atomically(p.dir + "/history-columns.json", history_columns_json().dump(2) + "\n");
   }
   // What happens on the real clock, and when (run_events.hpp).
   std::unique_ptr<RunEventLog> events;
-  if (!fast) events = std::make_unique<RunEventLog>(dir + "/events.jsonl", sim, ex, inceptors.get(), &sim.instructor());
+  if (!p.fast) events = std::make_unique<RunEventLog>(p.dir + "/events.jsonl", sim, ex, inceptors.get(), &sim.instructor());
   // The instructor's page (app/ios), served while the run goes on.
   std::unique_ptr<IosServer> ios;
-  if (ios_options) {
-    ios = std::make_unique<IosServer>(*ios_options, sim, ex, events.get());
-    if (!o.json && !o.quiet) std::cout << fmt::format("  instructor station: {}\n", ios->url()) << std::flush;
+  if (p.ios) {
+    ios = std::make_unique<IosServer>(*p.ios, sim, ex, events.get());
+    if (talk) std::cout << fmt::format("  instructor station: {}\n", ios->url()) << std::flush;
   }
   const auto ticks = static_cast<std::uint64_t>(std::ceil((setup.sim.scenario.duration_s + 1.0) / setup.sim.dt_s));
   bool ok = false;
   RunCpu cpu;
   life.started_unix_s = unix_now_s();
-  write_progress_summary(dir, setup, sim, ex, life);
+  write_progress_summary(p.dir, setup, sim, ex, life);
   {
     StopOnSignal guard(ex);
     const CpuClock before = CpuClock::now();
@@ -253,7 +288,7 @@ void run(const Options& o) {
   const std::uint64_t frozen_ticks = sim.instructor().clock.frozen_ticks(ex.ticks_done());
   cpu.sim_s = static_cast<double>(ex.ticks_done() - frozen_ticks) * setup.sim.dt_s;
   sim.stop_recording();
-  if (isatty(STDERR_FILENO) != 0 && !fast) std::fprintf(stderr, "\r%120s\r", "");
+  if (isatty(STDERR_FILENO) != 0 && !p.fast) std::fprintf(stderr, "\r%120s\r", "");
   if (!ok) {
     std::fprintf(stderr, "hsim run: %s\n", ex.error().c_str());
     exit_code() = 3;
@@ -263,16 +298,9 @@ void run(const Options& o) {
   const mission::MissionStatus ended = sim.mission();
   const bool mission_over = ended.finished && ended.result != mission::MissionResult::kTimedOut;
   life.ended_by = sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : mission_over ? "mission" : "duration";
-  nlohmann::json extra = nlohmann::json::object();
-  if (inceptors) extra["inceptors"] = inceptors->report(sim);
-  if (events) extra["events"] = {{"file", "events.jsonl"}, {"lines", events->lines()}};
-  if (ios_options) {
-    extra["ios"] = {{"address", fmt::format("{}:{}", ios_options->host, ios_port)},
-                    {"frozen_s", static_cast<double>(frozen_ticks) * setup.sim.dt_s},
-                    {"commands", events ? events->ios_commands() : nlohmann::json::array()}};
-  }
   const nlohmann::json summary =
-      write_run_report(dir, setup, sim, ex, life, !o.no_plots && !o.no_history, cpu, extra);
+      write_run_report(p.dir, setup, sim, ex, life, !o.no_plots && !o.no_history, cpu,
+                       run_extras(p, sim, inceptors.get(), events.get(), ios_port, frozen_ticks));
   if (o.json) {
     std::cout << summary.dump(2) << "\n";
   } else if (!o.quiet) {

@@ -1,40 +1,13 @@
-// hsim: real-time helicopter/ship deck-landing simulator.
-#include <algorithm>
+// hsim: real-time helicopter/ship deck-landing simulator. The command is a
+// thin main over the app library (hsim_app): each subcommand registers
+// itself there (commands.hpp).
 #include <cstdio>
 #include <exception>
-#include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
 #include "config/toml_reader.hpp"
-
-namespace hsim::app {
-namespace {
-struct Entry {
-  const char* name;
-  int order;
-  AddCommand add;
-};
-std::vector<Entry>& registry() {
-  static std::vector<Entry> r;
-  return r;
-}
-}  // namespace
-
-Registrar::Registrar(const char* name, int order, AddCommand add) { registry().push_back({name, order, add}); }
-
-void add_all_commands(CLI::App& app) {
-  auto& r = registry();
-  std::stable_sort(r.begin(), r.end(), [](const Entry& a, const Entry& b) { return a.order < b.order; });
-  for (const Entry& e : r) e.add(app);
-}
-
-int& exit_code() {
-  static int code = 0;
-  return code;
-}
-}  // namespace hsim::app
 
 int main(int argc, char** argv) {
   CLI::App app{"hsim: real-time helicopter/ship deck-landing simulator"};

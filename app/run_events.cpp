@@ -1,5 +1,7 @@
 #include "run_events.hpp"
 
+#include "ios/command_protocol.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -144,53 +146,9 @@ void RunEventLog::poll_instructor(std::int64_t now, const tasks::SimState* st) {
                         {"effective_tick", a.effective_tick},
                         {"changed", a.changed}};
     const tasks::IosCommand& c = a.command;
-    namespace cmd = tasks::cmd;
-    struct Fields {
-      nlohmann::json& f;
-      const tasks::InstructorLink& link;
-      std::uint32_t seq;
-      void operator()(const cmd::Freeze&) const {}
-      void operator()(const cmd::Run&) const {}
-      void operator()(const cmd::Wind& w) const {
-        f["from_deg"] = w.from_deg;
-        f["speed_kt"] = w.speed_kt;
-      }
-      void operator()(const cmd::Ship& s) const {
-        f["speed_kt"] = s.speed_kt;
-        f["heading_deg"] = s.heading_deg;
-      }
-      void operator()(const cmd::Restart&) const {
-        tasks::Restart r;
-        link.restart.read(r);
-        if (r.seq == seq) {
-          f["x_m"] = r.rel_x_m;
-          f["y_m"] = r.rel_y_m;
-          f["height_m"] = r.height_m;
-        }
-      }
-      void operator()(const cmd::Sea& s) const {
-        if (const int n = ship::bales_sea_state_of(s.hs_m, s.tp_s); n != 0) f["sea_state"] = n;
-        f["hs_m"] = s.hs_m;
-        f["tp_s"] = s.tp_s;
-        f["from_deg"] = tasks::reciprocal_deg(s.toward_deg);
-        f["fade_s"] = s.fade_s;
-      }
-      void operator()(const cmd::Autopilot& ap) const { f["engaged"] = ap.engaged; }
-      void operator()(const cmd::Afcs& m) const {
-        nlohmann::json modes = nlohmann::json::array();
-        for (const tasks::AfcsModeName& n : tasks::kAfcsModeNames) {
-          if ((m.modes & n.bit) != 0) modes.push_back(n.name);
-        }
-        f["modes"] = modes;
-      }
-      void operator()(const cmd::Fail& fl) const {
-        f["failure"] = tasks::to_string(fl.which);
-        f["active"] = fl.active;
-        if (fl.which == tasks::Failure::kEngine) f["engine"] = fl.index;
-        if (fl.which == tasks::Failure::kInceptor) f["axis"] = std::string(hal::axis_name(static_cast<hal::Axis>(fl.index)));
-      }
-    };
-    std::visit(Fields{f, *instructor_, c.seq}, c.what);
+    tasks::Restart r;
+    instructor_->restart.read(r);
+    f.update(command_fields(c, r.seq == c.seq ? &r : nullptr));
     write(now, "ios", "command", f, a.t_s);
     f["t_s"] = a.t_s;
     const std::lock_guard<std::mutex> lock(kept_mutex_);

@@ -1,7 +1,9 @@
 #pragma once
 // The instructor's station: a web page served by `hsim run --ios [ADDR:]PORT`
 // from its own threads (cpp-httplib's listener and workers, SCHED_OTHER),
-// never from a periodic task.
+// never from a periodic task. Three layers: this HTTP server, the service
+// behind its routes (ios/instructor_service.hpp) and the command protocol
+// (ios/command_protocol.hpp).
 //
 //   GET  /                the page (app/ios/page.html)
 //   GET  /api/scenario    what does not change: ship and deck geometry, the scenario
@@ -39,15 +41,6 @@ struct IosOptions {
 // std::runtime_error naming the option and what is wrong.
 IosOptions parse_ios_address(const std::string& spec);
 bool is_loopback(const std::string& host);
-
-// A command as the page sends it -> the queued form (and, for a reset or a
-// reposition, what to trim), or the reason it is refused ("" on success).
-// The commands, their fields and ranges: app/ios/README.md.
-struct IosRequest {
-  tasks::IosCommand command;
-  tasks::Simulation::RestartRequest restart;  // kRestart
-};
-std::string parse_ios_command(const nlohmann::json& body, int engine_count, IosRequest& out);
 
 class IosServer {
  public:
