@@ -34,10 +34,10 @@ using frames::Vec3;
 struct Options {
   std::string scenario;
   std::vector<std::string> set;
-  double wod_kt = -1.0;        // < 0: the scenario's
-  double wod_from_deg = 1e9;   // > 360: the scenario's
+  double wod_kt = -1.0;       // < 0: the scenario's
+  double wod_from_deg = 1e9;  // > 360: the scenario's
   std::string plot;
-  std::string history;         // a run's history.csv for the path (empty: fly the scenario)
+  std::string history;  // a run's history.csv for the path (empty: fly the scenario)
   bool no_path = false;
   bool json = false;
 };
@@ -62,8 +62,8 @@ Air air_at(const airwake::Table& t, double angle_rad, const Vec3& p_ship) {
 std::vector<Vec3> hub_path(const std::string& csv, const tasks::SimSetup& s) {
   const HistoryFile h = HistoryFile::read(csv);
   if (h.empty()) throw std::runtime_error("cannot read " + csv);
-  for (const tasks::HistoryName n : {tasks::HistoryName("rel_x_m"), tasks::HistoryName("rel_y_m"),
-                                     tasks::HistoryName("wheel_height_m")}) {
+  for (const tasks::HistoryName n :
+       {tasks::HistoryName("rel_x_m"), tasks::HistoryName("rel_y_m"), tasks::HistoryName("wheel_height_m")}) {
     if (!h.has(n)) throw std::runtime_error(fmt::format("{}: no column {}", csv, n.name));
   }
   const std::vector<double>&x = h.col("rel_x_m"), &y = h.col("rel_y_m"), &wheel = h.col("wheel_height_m");
@@ -81,7 +81,8 @@ std::vector<Vec3> hub_path(const std::string& csv, const tasks::SimSetup& s) {
 // Flies the scenario on the virtual clock (this binary, `hsim run --fast`)
 // for its path; returns the history's path in a temporary folder.
 std::string fly_for_path(const Options& o) {
-  const std::string dir = (std::filesystem::temp_directory_path() / fmt::format("hsim-airwake-{}", ::getpid())).string();
+  const std::string dir =
+      (std::filesystem::temp_directory_path() / fmt::format("hsim-airwake-{}", ::getpid())).string();
   // This binary (resolved here: in the shell, /proc/self/exe is the shell).
   const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
   std::string cmd = fmt::format("'{}' run --fast --no-plots --report '{}'", self, dir);
@@ -96,8 +97,8 @@ std::string fly_for_path(const Options& o) {
 std::string quote(const std::string& s) { return "\"" + s + "\""; }
 
 // Four maps (side and top; deficit and intensity) with the path, through gnuplot.
-std::string plot_maps(const Options& o, const tasks::SimSetup& s, const airwake::Table& t, double angle_rad, double wod_kt,
-                      const std::vector<Vec3>& path, double top_z) {
+std::string plot_maps(const Options& o, const tasks::SimSetup& s, const airwake::Table& t, double angle_rad,
+                      double wod_kt, const std::vector<Vec3>& path, double top_z) {
   namespace fs = std::filesystem;
   const airwake::TableData& d = t.data();
   const double margin = d.edge_blend_m + 5.0;
@@ -157,8 +158,10 @@ std::string plot_maps(const Options& o, const tasks::SimSetup& s, const airwake:
     g << fmt::format("set xrange [{}:{}]\n", x0, x1);
     // The side view's heights drawn at twice their scale; the top view true to
     // scale, starboard down (seen from above, the bow to the right).
-    if (side_view) g << fmt::format("set size ratio {}\nset yrange [{}:{}]\n", -2.0, -deck_z - 1.0, -z_top);
-    else g << fmt::format("set size ratio -1\nset yrange [{}:{}]\n", y1, y0);
+    if (side_view)
+      g << fmt::format("set size ratio {}\nset yrange [{}:{}]\n", -2.0, -deck_z - 1.0, -z_top);
+    else
+      g << fmt::format("set size ratio -1\nset yrange [{}:{}]\n", y1, y0);
     std::string cmd = fmt::format("plot {} using 1:2:{} with image notitle", quote(file), column);
     if (side_view) {
       cmd += fmt::format(", {} using 1:3 with lines lw 2 lc rgb 'black' title 'rotor hub, the run flown'", quote(pth));
@@ -170,18 +173,18 @@ std::string plot_maps(const Options& o, const tasks::SimSetup& s, const airwake:
       cmd += fmt::format(", {} using 1:2 with lines lw 2 lc rgb 'black' title 'rotor hub, the run flown'", quote(pth));
       cmd += ", '-' using 1:2 with lines lw 3 lc rgb '#555555' title 'flight deck'";
       cmd += ", '-' using 1:2 with points pt 9 ps 2 lc rgb 'black' title 'landing spot'\n";
-      cmd += fmt::format("{0} {2}\n{1} {2}\n{1} {3}\n{0} {3}\n{0} {2}\ne\n{4} {5}\ne\n", deck_aft, deck_fwd, -dk.half_width_m,
-                         dk.half_width_m, spot.x(), spot.y());
+      cmd += fmt::format("{0} {2}\n{1} {2}\n{1} {3}\n{0} {3}\n{0} {2}\ne\n{4} {5}\ne\n", deck_aft, deck_fwd,
+                         -dk.half_width_m, dk.half_width_m, spot.x(), spot.y());
     }
     g << cmd;
   };
   const std::string top_title = fmt::format("{:.1f} m above the deck", deck_z - top_z);
   panel(side, 3, "side, through the spot (heights x2): deficit of the along-wind velocity, 1 - u/U",
-        "height above the waterline, m",
-        "1 - u/U", -0.5, 1.5, true);
+        "height above the waterline, m", "1 - u/U", -0.5, 1.5, true);
   panel(side, 4, "side, through the spot (heights x2): turbulence intensity sigma/U", "height above the waterline, m",
         "sigma/U", 0.0, 0.25, true);
-  panel(top, 3, ("top, " + top_title + ": deficit 1 - u/U").c_str(), "y, m (to starboard)", "1 - u/U", -0.5, 1.5, false);
+  panel(top, 3, ("top, " + top_title + ": deficit 1 - u/U").c_str(), "y, m (to starboard)", "1 - u/U", -0.5, 1.5,
+        false);
   panel(top, 4, ("top, " + top_title + ": turbulence intensity sigma/U").c_str(), "y, m (to starboard)", "sigma/U", 0.0,
         0.25, false);
   g << "unset multiplot\n";
@@ -197,8 +200,9 @@ void run_airwake(const Options& o) {
   const LoadedSetup ls = load_setup(scenario, o.set);
   const tasks::SimSetup& s = ls.sim;
   if (!s.airwake) {
-    throw std::runtime_error(scenario + ": the scenario flies no airwake (wind.airwake = false, or the ship file names "
-                                        "no [airwake] table)");
+    throw std::runtime_error(scenario +
+                             ": the scenario flies no airwake (wind.airwake = false, or the ship file names "
+                             "no [airwake] table)");
   }
   const airwake::Table table(s.airwake->table);
   // The scenario's wind over deck: the true wind less the ship's velocity.
@@ -219,7 +223,10 @@ void run_airwake(const Options& o) {
   over = nlohmann::json::array();
   for (double h : {1.0, 2.0, 4.0, 6.0, 8.0, 10.0, 14.0, 20.0, 30.0}) {
     const Air a = air_at(table, from_rad, Vec3(spot.x(), spot.y(), spot.z() - h));
-    over.push_back({{"height_above_deck_m", h}, {"speed_over_U", a.speed}, {"deficit", a.deficit}, {"up_over_U", a.up},
+    over.push_back({{"height_above_deck_m", h},
+                    {"speed_over_U", a.speed},
+                    {"deficit", a.deficit},
+                    {"up_over_U", a.up},
                     {"intensity", a.intensity}});
   }
   std::string plot_note;
@@ -253,15 +260,18 @@ void run_airwake(const Options& o) {
 
 void add_airwake(CLI::App& app) {
   static Options o;
-  auto* cmd = app.add_subcommand("airwake", "Show the ship's airwake: the flow over the deck and a plot of what the rotor flies through");
+  auto* cmd = app.add_subcommand(
+      "airwake", "Show the ship's airwake: the flow over the deck and a plot of what the rotor flies through");
   cmd->add_option("--scenario", o.scenario, "Scenario file (default: config/scenarios/port-quarter-12kt.toml)");
   cmd->add_option("--set", o.set, "Override a scenario key: section.key=value (repeatable)");
   cmd->add_option("--wod-kt", o.wod_kt, "Wind over deck, kt (default: the scenario's wind less the ship's speed)")
       ->check(CLI::Range(0.0, 100.0));
-  cmd->add_option("--wod-from-deg", o.wod_from_deg, "Where it comes from, deg off the bow, + from starboard (default: the scenario's)")
+  cmd->add_option("--wod-from-deg", o.wod_from_deg,
+                  "Where it comes from, deg off the bow, + from starboard (default: the scenario's)")
       ->check(CLI::Range(-180.0, 180.0));
   cmd->add_option("--plot", o.plot, "Write the side and top maps (velocity deficit, turbulence intensity) to this PNG");
-  cmd->add_option("--history", o.history, "A run's history.csv whose approach path is drawn (default: fly the scenario)");
+  cmd->add_option("--history", o.history,
+                  "A run's history.csv whose approach path is drawn (default: fly the scenario)");
   cmd->add_flag("--no-path", o.no_path, "Draw no approach path (no run)");
   cmd->add_flag("--json", o.json, "Machine-readable output");
   cmd->callback([] {

@@ -89,8 +89,9 @@ const char* positive_end(hal::Axis a) {
 void list_nodes() {
   std::cout << "evdev devices (kind = \"evdev\"):\n";
   for (const auto& n : hal::list_evdev_nodes()) {
-    std::cout << fmt::format("  {}  vendor = \"{:04x}\" product = \"{:04x}\" serial = \"{}\"  \"{}\"  {} axes, {} keys\n",
-                             n.path, n.vendor, n.product, n.uniq, n.name, n.abs_axes, n.keys);
+    std::cout << fmt::format(
+        "  {}  vendor = \"{:04x}\" product = \"{:04x}\" serial = \"{}\"  \"{}\"  {} axes, {} keys\n", n.path, n.vendor,
+        n.product, n.uniq, n.name, n.abs_axes, n.keys);
   }
   std::cout << "hidraw devices (kind = \"hidraw\"):\n";
   for (const auto& n : hal::list_hidraw_nodes()) {
@@ -166,7 +167,8 @@ int run_calibrate(const Options& o) {
         if (step == 2) prompt = "let it go to its CENTRE (neutral) and press Enter";
         std::printf("\x1b[H\x1b[2J");
         std::printf("hsim calibrate: %s -> %s\n\n", o.rig.c_str(), out_path.c_str());
-        std::printf("device %zu/%zu  %s  (%s)\n", di + 1, rig.devices.size(), dev.name.c_str(), src->describe().c_str());
+        std::printf("device %zu/%zu  %s  (%s)\n", di + 1, rig.devices.size(), dev.name.c_str(),
+                    src->describe().c_str());
         std::printf("axis   %zu/%zu  %s  (input %s)   step %d/%d\n\n", ai + 1, dev.axes.size(),
                     std::string(hal::axis_name(b.axis)).c_str(), b.input_name.c_str(), step + 1, steps);
         std::printf("  >> %s\n\n", prompt.c_str());

@@ -58,21 +58,25 @@ void run(const Options& o) {
   if (!o.emit_slurm.empty()) {
     if (o.shards == 0) throw std::runtime_error("--shards must be at least 1");
     req.out_dir = o.emit_slurm;
-    const std::string submit = emit_slurm(c, req, std::min<std::uint32_t>(o.shards, static_cast<std::uint32_t>(c.runs.size())),
-                                          fmt::format("{}", fmt::join(o.sbatch_options, "\n")));
-    std::cout << fmt::format("campaign {} ({} runs) prepared in {}\n  submit:  {}\n  then:    the merge job writes {}/summary.json "
-                             "(or run: hsim campaign merge {})\n",
-                             c.spec.name, c.runs.size(), o.emit_slurm, submit, o.emit_slurm, o.emit_slurm);
+    const std::string submit =
+        emit_slurm(c, req, std::min<std::uint32_t>(o.shards, static_cast<std::uint32_t>(c.runs.size())),
+                   fmt::format("{}", fmt::join(o.sbatch_options, "\n")));
+    std::cout << fmt::format(
+        "campaign {} ({} runs) prepared in {}\n  submit:  {}\n  then:    the merge job writes {}/summary.json "
+        "(or run: hsim campaign merge {})\n",
+        c.spec.name, c.runs.size(), o.emit_slurm, submit, o.emit_slurm, o.emit_slurm);
     return;
   }
   if (req.out_dir.empty()) req.out_dir = timestamped_report_dir("campaign-" + c.spec.name);
   init_campaign_dir(c, req);
   if (!o.json) {
-    std::cout << fmt::format("hsim campaign: {} ({})\n  {} runs of {:g} s on the virtual clock, seed {}, {} worker(s){}\n  out: {}\n",
-                             c.spec.name, c.spec.description, c.runs.size(), c.spec.duration_s, c.spec.seed,
-                             req.jobs > 0 ? req.jobs : std::max(1U, std::thread::hardware_concurrency()),
-                             req.shards > 1 ? fmt::format(", shard {}/{}", req.shard, req.shards) : "", req.out_dir)
-              << std::flush;
+    std::cout
+        << fmt::format(
+               "hsim campaign: {} ({})\n  {} runs of {:g} s on the virtual clock, seed {}, {} worker(s){}\n  out: {}\n",
+               c.spec.name, c.spec.description, c.runs.size(), c.spec.duration_s, c.spec.seed,
+               req.jobs > 0 ? req.jobs : std::max(1U, std::thread::hardware_concurrency()),
+               req.shards > 1 ? fmt::format(", shard {}/{}", req.shard, req.shards) : "", req.out_dir)
+        << std::flush;
   }
   const ExecuteResult r = execute_campaign(c, req);
   if (r.interrupted) {
@@ -83,46 +87,55 @@ void run(const Options& o) {
   }
   if (req.shards > 1) {
     if (o.json) {
-      std::cout << nlohmann::json{{"shard", req.shard}, {"shards", req.shards}, {"finished", r.finished}, {"failed", r.failed},
-                                  {"already_done", r.already_done}, {"dir", req.out_dir}}
+      std::cout << nlohmann::json{{"shard", req.shard}, {"shards", req.shards},           {"finished", r.finished},
+                                  {"failed", r.failed}, {"already_done", r.already_done}, {"dir", req.out_dir}}
                        .dump(2)
                 << "\n";
     } else {
-      std::cout << fmt::format("shard {}/{}: {} runs finished now ({} failed), {} were done before; merge with: hsim campaign merge {}\n",
-                               req.shard, req.shards, r.finished, r.failed, r.already_done, req.out_dir);
+      std::cout << fmt::format(
+          "shard {}/{}: {} runs finished now ({} failed), {} were done before; merge with: hsim campaign merge {}\n",
+          req.shard, req.shards, r.finished, r.failed, r.already_done, req.out_dir);
     }
     return;
   }
   const nlohmann::json s = merge_campaign(req.out_dir, req.plots);
-  if (o.json) std::cout << s.dump(2) << "\n";
-  else print_campaign_summary(std::cout, s);
+  if (o.json)
+    std::cout << s.dump(2) << "\n";
+  else
+    print_campaign_summary(std::cout, s);
 }
 
 void merge(const Options& o) {
   const nlohmann::json s = merge_campaign(o.merge_dir, !o.no_plots);
-  if (o.json) std::cout << s.dump(2) << "\n";
-  else print_campaign_summary(std::cout, s);
+  if (o.json)
+    std::cout << s.dump(2) << "\n";
+  else
+    print_campaign_summary(std::cout, s);
   if (s["missing"].get<std::size_t>() > 0) exit_code() = 2;
 }
 
 void add_campaign(CLI::App& app) {
   static Options o;
-  auto* cmd = app.add_subcommand("campaign", "Batches of runs on the virtual clock: CPU-time study, parameter sweeps, Slurm");
+  auto* cmd =
+      app.add_subcommand("campaign", "Batches of runs on the virtual clock: CPU-time study, parameter sweeps, Slurm");
   cmd->add_option("--spec", o.spec, "Campaign file (default: config/campaigns/cpu-time-study.toml)");
   cmd->add_option("--runs", o.runs, "Runs (per grid point for a sweep)")->check(CLI::PositiveNumber);
   cmd->add_option("--duration-s", o.duration_s, "Simulated time of each run, s")->check(CLI::PositiveNumber);
   cmd->add_option("--seed", o.seed, "Seed of the random draws")->check(CLI::NonNegativeNumber);
-  cmd->add_option("--out", o.out, "Campaign directory (default: reports/campaign-<name>-<time>); an existing one resumes");
+  cmd->add_option("--out", o.out,
+                  "Campaign directory (default: reports/campaign-<name>-<time>); an existing one resumes");
   cmd->add_option("--jobs", o.jobs, "Worker processes (default: the machine's CPUs)")->check(CLI::PositiveNumber);
   cmd->add_option("--shard", o.shard, "Run only shard i of N (i/N): runs with index % N == i");
-  cmd->add_option("--emit-slurm", o.emit_slurm, "Write an sbatch array job and a merge job into DIR instead of running");
+  cmd->add_option("--emit-slurm", o.emit_slurm,
+                  "Write an sbatch array job and a merge job into DIR instead of running");
   cmd->add_option("--shards", o.shards, "Array tasks of the Slurm job (default 4)");
   cmd->add_option("--sbatch-option", o.sbatch_options, "Extra #SBATCH line, e.g. --partition=batch (repeatable)");
   cmd->add_flag("--retry-failed", o.retry_failed, "On resume, run the failed runs again");
   cmd->add_flag("--json", o.json, "Print the summary as JSON on stdout");
   cmd->add_flag("--no-progress", o.no_progress, "No progress bar");
   cmd->add_flag("--no-plots", o.no_plots, "Skip the PNG figures");
-  auto* m = cmd->add_subcommand("merge", "Merge the rows of a campaign directory (shards, Slurm tasks) into its outputs");
+  auto* m =
+      cmd->add_subcommand("merge", "Merge the rows of a campaign directory (shards, Slurm tasks) into its outputs");
   m->add_option("dir", o.merge_dir, "Campaign directory")->required();
   m->add_flag("--json", o.json, "Print the summary as JSON on stdout");
   m->add_flag("--no-plots", o.no_plots, "Skip the PNG figures");

@@ -95,7 +95,8 @@ Finding fifo_permission() {
   sched_param sp{};
   sp.sched_priority = 80;
   pthread_attr_setschedparam(&attr, &sp);
-  err = pthread_create(&th, &attr, [](void*) -> void* { return nullptr; }, nullptr);
+  err = pthread_create(
+      &th, &attr, [](void*) -> void* { return nullptr; }, nullptr);
   if (err == 0) pthread_join(th, nullptr);
   pthread_attr_destroy(&attr);
   const std::string lim = rl.rlim_cur == RLIM_INFINITY ? "unlimited" : std::to_string(rl.rlim_cur);
@@ -105,8 +106,9 @@ Finding fifo_permission() {
     f.meaning = "hsim can run its tasks under SCHED_FIFO with rate-monotonic priorities (80 and below).";
   } else {
     f.verdict = Verdict::kBad;
-    f.meaning = "Without SCHED_FIFO every task competes with ordinary processes; releases will be late under load "
-                "and reports will say \"realtime\": false.";
+    f.meaning =
+        "Without SCHED_FIFO every task competes with ordinary processes; releases will be late under load "
+        "and reports will say \"realtime\": false.";
     f.fix = rt::explain_sched_error(err);
   }
   return f;
@@ -118,8 +120,9 @@ Finding rt_throttling() {
   const std::string period = read_first_line("/proc/sys/kernel/sched_rt_period_us");
   f.value = fmt::format("sched_rt_runtime_us = {}, sched_rt_period_us = {}", runtime, period);
   if (runtime == "-1") {
-    f.meaning = "RT tasks are never throttled: a runaway RT task could starve the machine. hsim's tasks sleep "
-                "every period and their budgets are checked at start.";
+    f.meaning =
+        "RT tasks are never throttled: a runaway RT task could starve the machine. hsim's tasks sleep "
+        "every period and their budgets are checked at start.";
     f.verdict = Verdict::kOk;
   } else if (!runtime.empty() && std::stol(runtime) == 0) {
     f.verdict = Verdict::kBad;
@@ -127,9 +130,10 @@ Finding rt_throttling() {
     f.fix = "sysctl -w kernel.sched_rt_runtime_us=950000";
   } else if (!runtime.empty()) {
     const double frac = std::stod(runtime) / std::stod(period);
-    f.meaning = fmt::format("RT tasks may use {:.0f}% of each {} us period; hsim's table uses about 20% of one CPU, "
-                            "so throttling cannot trigger unless a task runs away.",
-                            100.0 * frac, period);
+    f.meaning = fmt::format(
+        "RT tasks may use {:.0f}% of each {} us period; hsim's table uses about 20% of one CPU, "
+        "so throttling cannot trigger unless a task runs away.",
+        100.0 * frac, period);
     f.verdict = frac >= 0.5 ? Verdict::kOk : Verdict::kWarn;
     if (f.verdict == Verdict::kWarn) f.fix = "sysctl -w kernel.sched_rt_runtime_us=950000";
   }
@@ -165,7 +169,8 @@ Finding isolated_cpus(int rt_cpu) {
     f.meaning = "Some CPUs are kept free of ordinary tasks; put hsim's RT tasks there (executive.toml: cpu).";
   } else {
     f.meaning = "No CPU is isolated: ordinary processes and their interrupts share the RT CPU.";
-    f.fix = fmt::format("Boot with isolcpus={0} nohz_full={0} rcu_nocbs={0} and keep cpu = {0} in executive.toml.", rt_cpu);
+    f.fix =
+        fmt::format("Boot with isolcpus={0} nohz_full={0} rcu_nocbs={0} and keep cpu = {0} in executive.toml.", rt_cpu);
   }
   if (rt::online_cpus() < 2) {
     f.verdict = Verdict::kBad;
@@ -194,8 +199,9 @@ Finding cpufreq() {
     f.meaning = "CPUs run at full speed: step times do not depend on a frequency ramp.";
   } else {
     f.verdict = Verdict::kWarn;
-    f.meaning = "A dynamic governor lowers the clock when idle; the first steps after a quiet period run slower and "
-                "frequency transitions add latency.";
+    f.meaning =
+        "A dynamic governor lowers the clock when idle; the first steps after a quiet period run slower and "
+        "frequency transitions add latency.";
     f.fix = "cpupower frequency-set -g performance (Debian: linux-cpupower)";
   }
   return f;
@@ -241,8 +247,9 @@ Finding smt() {
   f.value = fmt::format("active = {}, control = {}", active.empty() ? "?" : active, control.empty() ? "?" : control);
   if (active == "1") {
     f.verdict = Verdict::kWarn;
-    f.meaning = "A sibling hardware thread shares the RT core's execution units and caches: step times vary with "
-                "what runs on the sibling.";
+    f.meaning =
+        "A sibling hardware thread shares the RT core's execution units and caches: step times vary with "
+        "what runs on the sibling.";
     f.fix = "Disable SMT (echo off > /sys/devices/system/cpu/smt/control, or BIOS), or isolate both siblings.";
   } else {
     f.meaning = "No sibling thread competes with the RT core.";
@@ -258,8 +265,9 @@ Finding clocksource() {
   if (cur == "tsc") {
     f.meaning = "TSC: clock_gettime is a vDSO read of a few tens of nanoseconds.";
   } else if (cur == "kvm-clock" || cur == "hyperv_clocksource_tsc_page" || cur == "arch_sys_counter") {
-    f.meaning = "Paravirtual or architected clock: cheap vDSO reads; the host's scheduling of this VM dominates the "
-                "latency, not the clock.";
+    f.meaning =
+        "Paravirtual or architected clock: cheap vDSO reads; the host's scheduling of this VM dominates the "
+        "latency, not the clock.";
     f.verdict = Verdict::kOk;
   } else {
     f.verdict = Verdict::kBad;
@@ -283,9 +291,10 @@ Finding virtualisation() {
   f.value = hyper ? "running under a hypervisor" : "bare metal";
   if (hyper) {
     f.verdict = Verdict::kWarn;
-    f.meaning = "The host can deschedule this whole VM: wake-up latencies of milliseconds occur that no guest "
-                "setting removes. Compare hsim with cyclictest (tools/latency/jitter-compare) to tell the host's "
-                "share from hsim's.";
+    f.meaning =
+        "The host can deschedule this whole VM: wake-up latencies of milliseconds occur that no guest "
+        "setting removes. Compare hsim with cyclictest (tools/latency/jitter-compare) to tell the host's "
+        "share from hsim's.";
     f.fix = "Run the cockpit simulator on bare metal, or pin and isolate the VM's vCPUs on the host.";
   } else {
     f.meaning = "No hypervisor between hsim and the hardware.";
@@ -298,31 +307,37 @@ Finding irq_balance() {
   const std::string def = read_first_line("/proc/irq/default_smp_affinity");
   f.value = fmt::format("default_smp_affinity = {}", def);
   f.meaning = "Device interrupts may land on the RT CPU and delay its releases.";
-  f.fix = "Steer interrupts off the RT CPU (echo <mask> > /proc/irq/default_smp_affinity, and per IRQ), or stop irqbalance.";
+  f.fix =
+      "Steer interrupts off the RT CPU (echo <mask> > /proc/irq/default_smp_affinity, and per IRQ), or stop "
+      "irqbalance.";
   return f;
 }
 
 void run_check_rt(bool json) {
   const int rt_cpu = rt::last_online_cpu();
-  std::vector<Finding> findings = {kernel_preemption(), fifo_permission(), rt_throttling(), memlock(),
-                                   isolated_cpus(rt_cpu), cpufreq(),       dma_latency(),   smt(),
-                                   clocksource(),        virtualisation(), irq_balance()};
+  std::vector<Finding> findings = {kernel_preemption(),   fifo_permission(), rt_throttling(), memlock(),
+                                   isolated_cpus(rt_cpu), cpufreq(),         dma_latency(),   smt(),
+                                   clocksource(),         virtualisation(),  irq_balance()};
   int bad = 0;
   int warn = 0;
   for (const auto& f : findings) {
     bad += f.verdict == Verdict::kBad;
     warn += f.verdict == Verdict::kWarn;
   }
-  const char* summary = bad > 0 ? "this machine cannot be trusted to hold a 2.6 ms loop: fix the 'bad' findings"
-                        : warn > 0 ? "a 2.6 ms loop is possible, but expect occasional late releases: see the 'warn' findings, "
-                                     "and measure with hsim exec-test and tools/latency/jitter-compare"
-                                   : "this machine is set up for a 2.6 ms loop; confirm with tools/latency/jitter-compare";
+  const char* summary =
+      bad > 0    ? "this machine cannot be trusted to hold a 2.6 ms loop: fix the 'bad' findings"
+      : warn > 0 ? "a 2.6 ms loop is possible, but expect occasional late releases: see the 'warn' findings, "
+                   "and measure with hsim exec-test and tools/latency/jitter-compare"
+                 : "this machine is set up for a 2.6 ms loop; confirm with tools/latency/jitter-compare";
   if (json) {
     nlohmann::json out;
     out["findings"] = nlohmann::json::array();
     for (const auto& f : findings) {
-      out["findings"].push_back({{"name", f.name}, {"value", f.value}, {"verdict", verdict_name(f.verdict)},
-                                 {"meaning", f.meaning}, {"fix", f.fix}});
+      out["findings"].push_back({{"name", f.name},
+                                 {"value", f.value},
+                                 {"verdict", verdict_name(f.verdict)},
+                                 {"meaning", f.meaning},
+                                 {"fix", f.fix}});
     }
     out["bad"] = bad;
     out["warn"] = warn;

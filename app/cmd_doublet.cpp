@@ -49,7 +49,8 @@ double inceptor(const heli::Sample& s, heli::Axis a) {
 
 void run_doublet(const Options& o) {
   heli::Axis axis;
-  if (!heli::parse_axis(o.axis, axis)) throw std::runtime_error("--axis must be longitudinal, lateral, collective or pedal");
+  if (!heli::parse_axis(o.axis, axis))
+    throw std::runtime_error("--axis must be longitudinal, lateral, collective or pedal");
   const std::string path = o.aircraft.empty() ? config::default_aircraft_path() : o.aircraft;
   const heli::Model model(config::load_aircraft(path));
   heli::TrimTarget t;
@@ -57,7 +58,8 @@ void run_doublet(const Options& o) {
   t.altitude_m = units::ft_to_m(o.altitude_ft);
   const heli::TrimResult trim = heli::trim(model, t);
   if (!trim.converged) {
-    std::fprintf(stderr, "hsim doublet: no trim at %.0f kt, %.0f ft: %s\n", o.speed_kt, o.altitude_ft, trim.message.c_str());
+    std::fprintf(stderr, "hsim doublet: no trim at %.0f kt, %.0f ft: %s\n", o.speed_kt, o.altitude_ft,
+                 trim.message.c_str());
     exit_code() = 3;
     return;
   }
@@ -84,15 +86,18 @@ void run_doublet(const Options& o) {
   if (!o.csv.empty()) {
     std::ofstream f(o.csv);
     f << "time_s,roll_deg,pitch_deg,yaw_deg,p_degps,q_degps,r_degps,u_mps,v_mps,w_mps,airspeed_kt,climb_mps,"
-         "long_cyclic,lat_cyclic,collective,pedal,theta0_deg,theta1c_deg,theta1s_deg,tail_collective_deg,rotor_speed_radps,power_kW\n";
+         "long_cyclic,lat_cyclic,collective,pedal,theta0_deg,theta1c_deg,theta1s_deg,tail_collective_deg,rotor_speed_"
+         "radps,power_kW\n";
     for (const heli::Sample& s : ss) {
-      f << fmt::format("{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.3f},{:.4f},{:.5f},{:.5f},{:.5f},{:.5f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.1f}\n",
-                       s.time_s, rad_to_deg(s.roll_rad), rad_to_deg(s.pitch_rad), rad_to_deg(s.yaw_rad),
-                       rad_to_deg(s.rates_body_radps.x()), rad_to_deg(s.rates_body_radps.y()), rad_to_deg(s.rates_body_radps.z()),
-                       s.velocity_body_mps.x(), s.velocity_body_mps.y(), s.velocity_body_mps.z(), units::mps_to_kt(s.airspeed_mps),
-                       s.climb_mps, s.pilot.long_cyclic, s.pilot.lat_cyclic, s.pilot.collective, s.pilot.pedal,
-                       rad_to_deg(s.controls.theta0_rad), rad_to_deg(s.controls.theta1c_rad), rad_to_deg(s.controls.theta1s_rad),
-                       rad_to_deg(s.controls.tail_collective_rad), s.rotor_speed_radps, s.power_W / 1e3);
+      f << fmt::format(
+          "{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.3f},{:.4f},{:.5f},{:.5f},{:.5f},{:."
+          "5f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.1f}\n",
+          s.time_s, rad_to_deg(s.roll_rad), rad_to_deg(s.pitch_rad), rad_to_deg(s.yaw_rad),
+          rad_to_deg(s.rates_body_radps.x()), rad_to_deg(s.rates_body_radps.y()), rad_to_deg(s.rates_body_radps.z()),
+          s.velocity_body_mps.x(), s.velocity_body_mps.y(), s.velocity_body_mps.z(), units::mps_to_kt(s.airspeed_mps),
+          s.climb_mps, s.pilot.long_cyclic, s.pilot.lat_cyclic, s.pilot.collective, s.pilot.pedal,
+          rad_to_deg(s.controls.theta0_rad), rad_to_deg(s.controls.theta1c_rad), rad_to_deg(s.controls.theta1s_rad),
+          rad_to_deg(s.controls.tail_collective_rad), s.rotor_speed_radps, s.power_W / 1e3);
     }
   }
   std::string plot_error;
@@ -112,17 +117,30 @@ void run_doublet(const Options& o) {
       w.push_back(s.velocity_body_mps.z() - s0.velocity_body_mps.z());
     }
     std::vector<Panel> panels;
-    panels.push_back({fmt::format("{} input (positive: {})", heli::to_string(axis),
-                                  axis == heli::Axis::collective ? "up" : (axis == heli::Axis::longitudinal ? "forward" : "right")),
-                      "time (s)", "% of travel", {{"inceptor change", t_s, inc}}, {0.0}});
-    panels.push_back({"attitude change from trim", "time (s)", "deg",
-                      {{"roll", t_s, roll}, {"pitch", t_s, pitch}, {"yaw", t_s, yaw}}, {0.0}});
-    panels.push_back({"body rates", "time (s)", "deg/s", {{"p (roll)", t_s, p}, {"q (pitch)", t_s, q}, {"r (yaw)", t_s, r}}, {0.0}});
-    panels.push_back({"body velocity change from trim", "time (s)", "m/s", {{"u", t_s, u}, {"v", t_s, v}, {"w (down)", t_s, w}}, {0.0}});
-    plot_error = plot_png(o.plot,
-                          fmt::format("{}: {} doublet {:.0f} %, {:.1f} s, {:.0f} kt, {:.0f} ft (open loop)", model.params().name,
-                                      heli::to_string(axis), o.amplitude_pct, o.width_s, o.speed_kt, o.altitude_ft),
-                          panels);
+    panels.push_back(
+        {fmt::format("{} input (positive: {})", heli::to_string(axis),
+                     axis == heli::Axis::collective ? "up" : (axis == heli::Axis::longitudinal ? "forward" : "right")),
+         "time (s)",
+         "% of travel",
+         {{"inceptor change", t_s, inc}},
+         {0.0}});
+    panels.push_back({"attitude change from trim",
+                      "time (s)",
+                      "deg",
+                      {{"roll", t_s, roll}, {"pitch", t_s, pitch}, {"yaw", t_s, yaw}},
+                      {0.0}});
+    panels.push_back(
+        {"body rates", "time (s)", "deg/s", {{"p (roll)", t_s, p}, {"q (pitch)", t_s, q}, {"r (yaw)", t_s, r}}, {0.0}});
+    panels.push_back({"body velocity change from trim",
+                      "time (s)",
+                      "m/s",
+                      {{"u", t_s, u}, {"v", t_s, v}, {"w (down)", t_s, w}},
+                      {0.0}});
+    plot_error =
+        plot_png(o.plot,
+                 fmt::format("{}: {} doublet {:.0f} %, {:.1f} s, {:.0f} kt, {:.0f} ft (open loop)", model.params().name,
+                             heli::to_string(axis), o.amplitude_pct, o.width_s, o.speed_kt, o.altitude_ft),
+                 panels);
   }
   if (o.json) {
     nlohmann::json j;
@@ -133,40 +151,53 @@ void run_doublet(const Options& o) {
     j["amplitude_pct"] = o.amplitude_pct;
     j["width_s"] = o.width_s;
     j["status"] = heli::to_string(d.status);
-    j["trim"] = {{"collective_deg", rad_to_deg(trim.controls.theta0_rad)}, {"long_cyclic_deg", rad_to_deg(trim.controls.theta1s_rad)},
+    j["trim"] = {{"collective_deg", rad_to_deg(trim.controls.theta0_rad)},
+                 {"long_cyclic_deg", rad_to_deg(trim.controls.theta1s_rad)},
                  {"lat_cyclic_deg", rad_to_deg(trim.controls.theta1c_rad)},
                  {"tail_collective_deg", rad_to_deg(trim.controls.tail_collective_rad)},
-                 {"pitch_deg", rad_to_deg(trim.pitch_rad)}, {"roll_deg", rad_to_deg(trim.roll_rad)}};
+                 {"pitch_deg", rad_to_deg(trim.pitch_rad)},
+                 {"roll_deg", rad_to_deg(trim.roll_rad)}};
     j["peak_rates_degps"] = {{"p", rad_to_deg(peak[0])}, {"q", rad_to_deg(peak[1])}, {"r", rad_to_deg(peak[2])}};
     j["peak_times_s"] = {{"p", when[0]}, {"q", when[1]}, {"r", when[2]}};
     nlohmann::json arr = nlohmann::json::array();
     for (const heli::Sample& s : ss) {
-      arr.push_back({{"time_s", s.time_s}, {"roll_deg", rad_to_deg(s.roll_rad)}, {"pitch_deg", rad_to_deg(s.pitch_rad)},
-                     {"yaw_deg", rad_to_deg(s.yaw_rad)}, {"p_degps", rad_to_deg(s.rates_body_radps.x())},
-                     {"q_degps", rad_to_deg(s.rates_body_radps.y())}, {"r_degps", rad_to_deg(s.rates_body_radps.z())},
-                     {"u_mps", s.velocity_body_mps.x()}, {"v_mps", s.velocity_body_mps.y()}, {"w_mps", s.velocity_body_mps.z()},
-                     {"airspeed_kt", units::mps_to_kt(s.airspeed_mps)}, {"long_cyclic", s.pilot.long_cyclic},
-                     {"lat_cyclic", s.pilot.lat_cyclic}, {"collective", s.pilot.collective}, {"pedal", s.pilot.pedal}});
+      arr.push_back({{"time_s", s.time_s},
+                     {"roll_deg", rad_to_deg(s.roll_rad)},
+                     {"pitch_deg", rad_to_deg(s.pitch_rad)},
+                     {"yaw_deg", rad_to_deg(s.yaw_rad)},
+                     {"p_degps", rad_to_deg(s.rates_body_radps.x())},
+                     {"q_degps", rad_to_deg(s.rates_body_radps.y())},
+                     {"r_degps", rad_to_deg(s.rates_body_radps.z())},
+                     {"u_mps", s.velocity_body_mps.x()},
+                     {"v_mps", s.velocity_body_mps.y()},
+                     {"w_mps", s.velocity_body_mps.z()},
+                     {"airspeed_kt", units::mps_to_kt(s.airspeed_mps)},
+                     {"long_cyclic", s.pilot.long_cyclic},
+                     {"lat_cyclic", s.pilot.lat_cyclic},
+                     {"collective", s.pilot.collective},
+                     {"pedal", s.pilot.pedal}});
     }
     j["samples"] = arr;
     if (!o.plot.empty()) j["plot"] = plot_error.empty() ? o.plot : "failed: " + plot_error;
     std::cout << j.dump(1) << "\n";
   } else {
     std::printf("%s: %s doublet, %+.0f %% then %+.0f %% of travel, %.1f s each, from trim at %.0f kt, %.0f ft\n",
-                model.params().name.c_str(), heli::to_string(axis), o.amplitude_pct, -o.amplitude_pct, o.width_s, o.speed_kt,
-                o.altitude_ft);
+                model.params().name.c_str(), heli::to_string(axis), o.amplitude_pct, -o.amplitude_pct, o.width_s,
+                o.speed_kt, o.altitude_ft);
     std::printf("  trim: collective %.2f, long %.2f, lat %.2f, tail %.2f deg; pitch %.2f, roll %.2f deg\n",
-                rad_to_deg(trim.controls.theta0_rad), rad_to_deg(trim.controls.theta1s_rad), rad_to_deg(trim.controls.theta1c_rad),
-                rad_to_deg(trim.controls.tail_collective_rad), rad_to_deg(trim.pitch_rad), rad_to_deg(trim.roll_rad));
-    std::printf("  peak rate change (deg/s, at s): p %+.2f (%.2f)  q %+.2f (%.2f)  r %+.2f (%.2f)\n", rad_to_deg(peak[0]), when[0],
-                rad_to_deg(peak[1]), when[1], rad_to_deg(peak[2]), when[2]);
+                rad_to_deg(trim.controls.theta0_rad), rad_to_deg(trim.controls.theta1s_rad),
+                rad_to_deg(trim.controls.theta1c_rad), rad_to_deg(trim.controls.tail_collective_rad),
+                rad_to_deg(trim.pitch_rad), rad_to_deg(trim.roll_rad));
+    std::printf("  peak rate change (deg/s, at s): p %+.2f (%.2f)  q %+.2f (%.2f)  r %+.2f (%.2f)\n",
+                rad_to_deg(peak[0]), when[0], rad_to_deg(peak[1]), when[1], rad_to_deg(peak[2]), when[2]);
     const heli::Sample& e = ss.back();
-    std::printf("  at %.1f s: roll %+.1f, pitch %+.1f, yaw %+.1f deg from trim; airspeed %.1f kt; status %s\n", e.time_s,
-                rad_to_deg(e.roll_rad - s0.roll_rad), rad_to_deg(e.pitch_rad - s0.pitch_rad),
+    std::printf("  at %.1f s: roll %+.1f, pitch %+.1f, yaw %+.1f deg from trim; airspeed %.1f kt; status %s\n",
+                e.time_s, rad_to_deg(e.roll_rad - s0.roll_rad), rad_to_deg(e.pitch_rad - s0.pitch_rad),
                 rad_to_deg(std::remainder(e.yaw_rad - s0.yaw_rad, 2.0 * units::kPi)), units::mps_to_kt(e.airspeed_mps),
                 heli::to_string(d.status));
     if (!o.csv.empty()) std::printf("  time history: %s\n", o.csv.c_str());
-    if (!o.plot.empty()) std::printf("  plot: %s\n", plot_error.empty() ? o.plot.c_str() : ("failed: " + plot_error).c_str());
+    if (!o.plot.empty())
+      std::printf("  plot: %s\n", plot_error.empty() ? o.plot.c_str() : ("failed: " + plot_error).c_str());
   }
   if (d.status != heli::Status::ok || !plot_error.empty()) exit_code() = 3;
 }
@@ -176,10 +207,12 @@ void add_doublet(CLI::App& app) {
   auto* cmd = app.add_subcommand("doublet", "Trim, apply a control doublet and record the response");
   cmd->add_option("--axis", o.axis, "longitudinal | lateral | collective | pedal")->required();
   cmd->add_option("--speed-kt", o.speed_kt, "Trim airspeed, knots (default 80)")->check(CLI::NonNegativeNumber);
-  cmd->add_option("--altitude-ft", o.altitude_ft, "Pressure altitude, feet (default 3000)")->check(CLI::Range(-2000.0, 20000.0));
+  cmd->add_option("--altitude-ft", o.altitude_ft, "Pressure altitude, feet (default 3000)")
+      ->check(CLI::Range(-2000.0, 20000.0));
   cmd->add_option("--amplitude-pct", o.amplitude_pct, "Doublet amplitude, percent of inceptor travel (default 10)")
       ->check(CLI::Range(0.0, 100.0));
-  cmd->add_option("--width-s", o.width_s, "Width of each half of the doublet, seconds (default 1)")->check(CLI::PositiveNumber);
+  cmd->add_option("--width-s", o.width_s, "Width of each half of the doublet, seconds (default 1)")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--duration-s", o.duration_s, "Record length, seconds (default 10)")->check(CLI::PositiveNumber);
   cmd->add_option("--aircraft", o.aircraft, "Aircraft file (default: config/aircraft/aw101.toml)");
   cmd->add_option("--csv", o.csv, "Write the time history as CSV");

@@ -109,8 +109,13 @@ void run_drop_test(const Options& o) {
   j["final_deflection_m"] = pen_m.back();
 
   if (!o.png.empty()) {
-    Panel loop{"Force against deflection", "deflection (m)", "normal force (kN)", {{"F_n", pen_m, force_kN, "lines"}}, {}};
-    Panel hist{"Time histories", "t (s)", "", {{"deflection (cm)", t_s, {}, "lines"}, {"force (kN)", t_s, force_kN, "lines"}}, {}};
+    Panel loop{
+        "Force against deflection", "deflection (m)", "normal force (kN)", {{"F_n", pen_m, force_kN, "lines"}}, {}};
+    Panel hist{"Time histories",
+               "t (s)",
+               "",
+               {{"deflection (cm)", t_s, {}, "lines"}, {"force (kN)", t_s, force_kN, "lines"}},
+               {}};
     for (double p : pen_m) hist.series[0].y.push_back(p * 100.0);
     Panel vel{"Sink speed (down positive)", "t (s)", "m/s", {{"v_z", t_s, vel_mps, "lines"}}, {0.0}};
     std::string shown = leg.name;  // gnuplot's enhanced text would subscript after '_'
@@ -132,10 +137,10 @@ void run_drop_test(const Options& o) {
   std::cout << fmt::format("hsim drop-test: leg '{}' of {}\n", leg.name, path);
   std::cout << fmt::format("  sprung mass {:.0f} kg, K {:.4g} N/m^1.5, static deflection {:.3f} m\n", m, k,
                            leg.static_deflection_m());
-  std::cout << fmt::format("  c_r {:.3f}, hysteresis {} (chi {:.4f}): the law rebounds with e = {:.4f}\n", leg.restitution,
-                           j["hysteresis"].get<std::string>(), chi, e_law);
-  std::cout << fmt::format("  impact {:.3f} m/s, {} gravity, dt {:.3f} ms\n", o.speed_mps, o.no_gravity ? "without" : "with",
-                           o.dt_ms);
+  std::cout << fmt::format("  c_r {:.3f}, hysteresis {} (chi {:.4f}): the law rebounds with e = {:.4f}\n",
+                           leg.restitution, j["hysteresis"].get<std::string>(), chi, e_law);
+  std::cout << fmt::format("  impact {:.3f} m/s, {} gravity, dt {:.3f} ms\n", o.speed_mps,
+                           o.no_gravity ? "without" : "with", o.dt_ms);
   if (separated) {
     std::cout << fmt::format("  rebound {:.4f} m/s: e = {:.4f}{}\n", rebound_mps, rebound_mps / o.speed_mps,
                              o.no_gravity ? "" : " (gravity acts during the contact too)");
@@ -151,8 +156,10 @@ void run_drop_test(const Options& o) {
 
 void add_drop_test(CLI::App& app) {
   static Options o;
-  auto* cmd = app.add_subcommand("drop-test", "Drop one landing-gear leg onto a still deck and report loads and rebound");
-  cmd->add_option("--gear", o.gear_file, "Aircraft file with [[landing_gear]] tables (default: aircraft/gear_example.toml)");
+  auto* cmd =
+      app.add_subcommand("drop-test", "Drop one landing-gear leg onto a still deck and report loads and rebound");
+  cmd->add_option("--gear", o.gear_file,
+                  "Aircraft file with [[landing_gear]] tables (default: aircraft/gear_example.toml)");
   cmd->add_option("--leg", o.leg, "Leg name (default: the most loaded leg)");
   cmd->add_option("--speed-mps", o.speed_mps, "Impact (sink) speed, m/s")->check(CLI::PositiveNumber);
   cmd->add_option("--restitution", o.restitution, "Override the leg's c_r")->check(CLI::Range(1e-3, 1.0));

@@ -97,7 +97,8 @@ Criteria load_criteria(const std::string& path) {
     x.w = b.numbers("bandwidth_radps", 2, 64, config::Range::positive());
     x.tau = b.numbers("phase_delay_s", 2, 64, config::Range::non_negative());
     if (x.tau.size() != x.w.size()) {
-      b.fail("phase_delay_s", fmt::format("{} values for {} bandwidths: one per corner point", x.tau.size(), x.w.size()));
+      b.fail("phase_delay_s",
+             fmt::format("{} values for {} bandwidths: one per corner point", x.tau.size(), x.w.size()));
     }
     c.boundaries.push_back(x);
   }
@@ -120,7 +121,7 @@ struct Result {
   hsim::hq::FrequencyResponse off;  // the off-axis response (pitch <-> roll)
   hsim::hq::AttitudeMetrics m;
   hsim::hq::FirstOrderFit heave;
-  double coupling_db = kNan;        // off-axis over on-axis, mean between the bandwidth and omega_180
+  double coupling_db = kNan;  // off-axis over on-axis, mean between the bandwidth and omega_180
   double worst_excursion_deg = 0.0;
   std::string failure;
 };
@@ -139,7 +140,9 @@ double coupling_db(const Result& r) {
   return n > 0 ? sum / n : kNan;
 }
 
-std::string num(double v, const char* f = "{:.2f}") { return std::isnan(v) ? std::string("-") : fmt::format(fmt::runtime(f), v); }
+std::string num(double v, const char* f = "{:.2f}") {
+  return std::isnan(v) ? std::string("-") : fmt::format(fmt::runtime(f), v);
+}
 nlohmann::json jnum(double v) { return std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v); }
 
 void run_hq(const Options& o) {
@@ -192,8 +195,8 @@ void run_hq(const Options& o) {
   const auto fly = [&](const Case& c) {
     Result r;
     r.c = c;
-    const std::size_t k = static_cast<std::size_t>(std::find(o.speeds_kt.begin(), o.speeds_kt.end(), c.speed_kt) -
-                                                   o.speeds_kt.begin());
+    const std::size_t k =
+        static_cast<std::size_t>(std::find(o.speeds_kt.begin(), o.speeds_kt.end(), c.speed_kt) - o.speeds_kt.begin());
     hq::SweepSpec s;
     s.axis = c.axis;
     s.sas = c.sas;
@@ -251,15 +254,21 @@ void run_hq(const Options& o) {
           coh.series.push_back({r.c.label(), r.frf.w_radps, r.frf.coherence});
         }
         const std::string file = fmt::format("{}/bode-{}-{:.0f}kt.png", dir, hq::to_string(a), v);
-        const std::string e = plot_png(file, fmt::format("{}: {} response at {:.0f} kt (sweep 0.1-20 rad/s, {:.0f} s)",
-                                                          params.name, hq::to_string(a), v, o.duration_s),
+        const std::string e = plot_png(file,
+                                       fmt::format("{}: {} response at {:.0f} kt (sweep 0.1-20 rad/s, {:.0f} s)",
+                                                   params.name, hq::to_string(a), v, o.duration_s),
                                        {gain, phase, coh});
-        if (e.empty()) plots.push_back(file);
-        else plot_error = e;
+        if (e.empty())
+          plots.push_back(file);
+        else
+          plot_error = e;
       }
     }
     Panel chart{"ADS-33E-PRF attitude bandwidth and phase delay (boundaries: see config/hq/README.md)",
-                "bandwidth (rad/s)", "phase delay (s, least-squares line from w180 to 2 w180)", {}, {0.1}};
+                "bandwidth (rad/s)",
+                "phase delay (s, least-squares line from w180 to 2 w180)",
+                {},
+                {0.1}};
     for (const Result& r : results) {
       if (r.c.axis == SweepAxis::kHeave || !r.failure.empty() || std::isnan(r.m.bandwidth_radps)) continue;
       chart.series.push_back({r.c.label(), {r.m.bandwidth_radps}, {r.m.phase_delay_fit_s}, "points pointsize 2"});
@@ -267,9 +276,12 @@ void run_hq(const Options& o) {
     for (const Criteria::Boundary& b : crit.boundaries) chart.series.push_back({b.name, b.w, b.tau, "lines lw 2"});
     if (crit.boundaries.empty()) chart.title += fmt::format(" - no level boundaries in {}", crit.file);
     const std::string file = dir + "/ads33-bandwidth-phase-delay.png";
-    const std::string e = plot_png(file, fmt::format("{}: small-amplitude attitude response", params.name), {chart}, 1200, 600);
-    if (e.empty()) plots.push_back(file);
-    else plot_error = e;
+    const std::string e =
+        plot_png(file, fmt::format("{}: small-amplitude attitude response", params.name), {chart}, 1200, 600);
+    if (e.empty())
+      plots.push_back(file);
+    else
+      plot_error = e;
   }
 
   const double cpu_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
@@ -277,20 +289,26 @@ void run_hq(const Options& o) {
     nlohmann::json j;
     j["aircraft"] = params.name;
     j["altitude_ft"] = o.altitude_ft;
-    j["sweep"] = {{"w_min_radps", 0.1}, {"w_max_radps", 20.0}, {"duration_s", o.duration_s}, {"amplitude_pct", o.amplitude_pct}};
+    j["sweep"] = {
+        {"w_min_radps", 0.1}, {"w_max_radps", 20.0}, {"duration_s", o.duration_s}, {"amplitude_pct", o.amplitude_pct}};
     j["control_system"] = cs.has_value();
     j["criteria"] = {{"file", crit.file}, {"boundaries", crit.boundaries.size()}};
     nlohmann::json arr = nlohmann::json::array();
     for (const Result& r : results) {
-      nlohmann::json x = {{"axis", hq::to_string(r.c.axis)},     {"speed_kt", r.c.speed_kt},
-                          {"sas", r.c.sas},                      {"servos", r.c.control_system},
-                          {"added_delay_ms", r.c.added_delay_ms}, {"role", r.c.role},
+      nlohmann::json x = {{"axis", hq::to_string(r.c.axis)},
+                          {"speed_kt", r.c.speed_kt},
+                          {"sas", r.c.sas},
+                          {"servos", r.c.control_system},
+                          {"added_delay_ms", r.c.added_delay_ms},
+                          {"role", r.c.role},
                           {"worst_excursion_deg", r.worst_excursion_deg}};
       if (!r.failure.empty()) x["failure"] = r.failure;
       if (r.c.axis == SweepAxis::kHeave) {
         const int level = heave_level(crit, r.c.speed_kt, r.heave.time_constant_s, r.heave.delay_s);
-        x["heave"] = {{"gain_mps_per_pct", jnum(r.heave.gain)}, {"time_constant_s", jnum(r.heave.time_constant_s)},
-                      {"delay_s", jnum(r.heave.delay_s)}, {"rms_relative_error", jnum(r.heave.rms_relative_error)},
+        x["heave"] = {{"gain_mps_per_pct", jnum(r.heave.gain)},
+                      {"time_constant_s", jnum(r.heave.time_constant_s)},
+                      {"delay_s", jnum(r.heave.delay_s)},
+                      {"rms_relative_error", jnum(r.heave.rms_relative_error)},
                       {"level", level > 0 ? nlohmann::json(level) : nlohmann::json(nullptr)}};
       } else {
         x["w180_radps"] = jnum(r.m.w180_radps);
@@ -314,12 +332,14 @@ void run_hq(const Options& o) {
     std::printf("%s: handling qualities from frequency sweeps (0.1-20 rad/s, %.0f s, %.0f %% of travel), %.0f ft\n",
                 params.name.c_str(), o.duration_s, o.amplitude_pct, o.altitude_ft);
     std::printf("  control system: %s\n", cs ? "the aircraft file's (servos, swashplate)" : "none (rigging to blades)");
-    std::printf("%-34s %6s %6s %7s %6s %7s %7s %5s %5s %7s %5s\n", "case", "w180", "bw_ph", "bw_gain", "bw", "tau_p", "tau_fit", "r2",
-                "coh", "couple", "excur");
-    std::printf("%-34s %6s %6s %7s %6s %7s %7s %5s %5s %7s %5s\n", "", "rad/s", "rad/s", "rad/s", "rad/s", "s", "s", "", "", "dB", "deg");
+    std::printf("%-34s %6s %6s %7s %6s %7s %7s %5s %5s %7s %5s\n", "case", "w180", "bw_ph", "bw_gain", "bw", "tau_p",
+                "tau_fit", "r2", "coh", "couple", "excur");
+    std::printf("%-34s %6s %6s %7s %6s %7s %7s %5s %5s %7s %5s\n", "", "rad/s", "rad/s", "rad/s", "rad/s", "s", "s", "",
+                "", "dB", "deg");
     for (const Result& r : results) {
       if (!r.failure.empty()) {
-        std::printf("%-34s %s (worst attitude excursion %.1f deg)\n", r.c.label().c_str(), r.failure.c_str(), r.worst_excursion_deg);
+        std::printf("%-34s %s (worst attitude excursion %.1f deg)\n", r.c.label().c_str(), r.failure.c_str(),
+                    r.worst_excursion_deg);
         continue;
       }
       if (r.c.axis == SweepAxis::kHeave) {
@@ -336,9 +356,10 @@ void run_hq(const Options& o) {
                   num(r.m.phase_delay_fit_s, "{:.3f}").c_str(), num(r.m.phase_fit_r2).c_str(),
                   num(r.m.coherence_at_w180).c_str(), num(r.coupling_db, "{:.1f}").c_str(), r.worst_excursion_deg);
     }
-    std::printf("  tau_p: ADS-33E's two-point phase delay; tau_fit: from the least-squares line through the phase\n"
-                "  between w180 and 2 w180 (r2: how straight it is there; below 0.9 a rotor mode bends it and\n"
-                "  neither figure is a delay); coupling: off-axis over on-axis attitude, mean from bw to w180\n");
+    std::printf(
+        "  tau_p: ADS-33E's two-point phase delay; tau_fit: from the least-squares line through the phase\n"
+        "  between w180 and 2 w180 (r2: how straight it is there; below 0.9 a rotor mode bends it and\n"
+        "  neither figure is a delay); coupling: off-axis over on-axis attitude, mean from bw to w180\n");
     if (crit.boundaries.empty()) {
       std::printf("  levels: no pitch/roll boundaries in %s (config/hq/README.md)\n", crit.file.c_str());
     }
@@ -354,14 +375,17 @@ void run_hq(const Options& o) {
 
 void add_hq(CLI::App& app) {
   static Options o;
-  auto* cmd = app.add_subcommand("hq", "Handling qualities: frequency sweeps and the ADS-33E bandwidth and phase delay");
+  auto* cmd =
+      app.add_subcommand("hq", "Handling qualities: frequency sweeps and the ADS-33E bandwidth and phase delay");
   cmd->add_option("--aircraft", o.aircraft, "Aircraft file (default: config/aircraft/aw101.toml)");
   cmd->add_option("--speeds-kt", o.speeds_kt, "Trim speeds, knots (default 0 80)")->check(CLI::Range(0.0, 160.0));
-  cmd->add_option("--altitude-ft", o.altitude_ft, "Pressure altitude, feet (default 500)")->check(CLI::Range(-2000.0, 20000.0));
+  cmd->add_option("--altitude-ft", o.altitude_ft, "Pressure altitude, feet (default 500)")
+      ->check(CLI::Range(-2000.0, 20000.0));
   cmd->add_option("--duration-s", o.duration_s, "Sweep length, seconds (default 90)")->check(CLI::Range(20.0, 300.0));
   cmd->add_option("--amplitude-pct", o.amplitude_pct, "Sweep amplitude, percent of travel (default 3)")
       ->check(CLI::Range(0.1, 20.0));
-  cmd->add_option("--delays-ms", o.delays_ms, "Transport delays added for the pitch delay study (default 0 50 100 150 200 300)")
+  cmd->add_option("--delays-ms", o.delays_ms,
+                  "Transport delays added for the pitch delay study (default 0 50 100 150 200 300)")
       ->check(CLI::Range(0.0, 1000.0));
   cmd->add_option("--criteria", o.criteria, "Criteria file (default: config/hq/ads33e.toml)");
   cmd->add_option("--plot-dir", o.plot_dir, "Where the PNGs go (default reports/hq)");

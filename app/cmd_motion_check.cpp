@@ -133,18 +133,25 @@ void run(const Options& o) {
       const auto y = measure(
           [&](double u, double dt) {
             Vec3 df = Vec3::Zero(), rate = Vec3::Zero();
-            if (ch < 3) df[ch] = u;
-            else if (ch < 6) rate[ch - 3] = u;
-            else df.x() = u;
+            if (ch < 3)
+              df[ch] = u;
+            else if (ch < 6)
+              rate[ch - 3] = u;
+            else
+              df.x() = u;
             const motion::WashoutOutput& out = w.step(cue_of(df, rate), dt);
             if (ch < 3) return out.pose.position_m[ch];
             if (ch == 3) return out.pose.roll_rad;
             if (ch == 4 || ch == 6) return out.pose.pitch_rad;
             return out.pose.yaw_rad;
           },
-          f, ch < 3 ? 0.5 : ch < 6 ? 0.01 : 0.05, 80.0);
+          f,
+          ch < 3   ? 0.5
+          : ch < 6 ? 0.01
+                   : 0.05,
+          80.0);
       const double om = 2.0 * std::numbers::pi * f;
-      const std::complex<double> h = ch < 3 ? w.translation_position_response(ch, om)
+      const std::complex<double> h = ch < 3   ? w.translation_position_response(ch, om)
                                      : ch < 6 ? w.rotation_angle_response(ch - 3, om)
                                               : w.tilt_response(om);
       worst_mag = std::max(worst_mag, std::abs(std::abs(y) / std::abs(h) - 1.0));
@@ -158,7 +165,7 @@ void run(const Options& o) {
       if (ch == 6 && lf > std::log10(0.5)) break;
       const double om = 2.0 * std::numbers::pi * std::pow(10.0, lf);
       ClassicalWashout w(lin);
-      const std::complex<double> h = ch < 3 ? w.translation_position_response(ch, om)
+      const std::complex<double> h = ch < 3   ? w.translation_position_response(ch, om)
                                      : ch < 6 ? w.rotation_angle_response(ch - 3, om)
                                               : w.tilt_response(om);
       conf_m.x.push_back(lf);
@@ -181,15 +188,20 @@ void run(const Options& o) {
   step[0] = {"input: longitudinal specific-force deviation", "t (s)", "m/s^2", {{"f_x", t, fx}}, {}};
   step[1] = {"felt on the platform: high-pass cue + tilted gravity", "t (s)", "m/s^2", {{"f_x platform", t, sf}}, {}};
   step[2] = {fmt::format("platform surge (soft limit +-{:.2f} m)", wp.pose_limit[0]), "t (s)", "m", {{"x", t, x}}, {}};
-  step[3] = {"pitch (tilt coordination) and tilt rate (rate limit dashed)", "t (s)", "deg, deg/s",
-             {{"pitch deg", t, pitch}, {"tilt rate deg/s", t, tilt_rate}}, {units::rad_to_deg(wp.tilt.max_rate_radps), -units::rad_to_deg(wp.tilt.max_rate_radps)}};
-  const std::string e1 = plot_png(o.out + "/washout_step.png", "Classical washout: sustained 0.2 g longitudinal step", step);
+  step[3] = {"pitch (tilt coordination) and tilt rate (rate limit dashed)",
+             "t (s)",
+             "deg, deg/s",
+             {{"pitch deg", t, pitch}, {"tilt rate deg/s", t, tilt_rate}},
+             {units::rad_to_deg(wp.tilt.max_rate_radps), -units::rad_to_deg(wp.tilt.max_rate_radps)}};
+  const std::string e1 =
+      plot_png(o.out + "/washout_step.png", "Classical washout: sustained 0.2 g longitudinal step", step);
   const std::string e2 = plot_png(o.out + "/washout_bode.png", "Classical washout: channel responses", bode);
   report["plots"] = {o.out + "/washout_step.png", o.out + "/washout_bode.png"};
   if (!e1.empty() || !e2.empty()) report["plot_error"] = e1 + e2;
 
-  const bool ok = report["step"]["max_tilt_rate_deg_s"].get<double>() <= units::rad_to_deg(wp.tilt.max_rate_radps) * (1 + 1e-9) &&
-                  worst_mag < 0.01 && worst_phase < 0.5 && std::abs(report["step"]["x_at_end_m"].get<double>()) < 1e-3;
+  const bool ok =
+      report["step"]["max_tilt_rate_deg_s"].get<double>() <= units::rad_to_deg(wp.tilt.max_rate_radps) * (1 + 1e-9) &&
+      worst_mag < 0.01 && worst_phase < 0.5 && std::abs(report["step"]["x_at_end_m"].get<double>()) < 1e-3;
   report["ok"] = ok;
   if (!ok) exit_code() = 1;
   if (o.json) {
@@ -198,9 +210,10 @@ void run(const Options& o) {
   }
   const auto& s = report["step"];
   fmt::print("motion-check ({})\n", report["rig"].get<std::string>());
-  fmt::print("  0.2 g step: onset felt {:.3f} m/s^2, tilt rate max {:.4f} deg/s (limit {:.2f}), sustained pitch {:.3f} deg\n",
-             s["onset_specific_force_mps2"].get<double>(), s["max_tilt_rate_deg_s"].get<double>(),
-             s["tilt_rate_limit_deg_s"].get<double>(), s["sustained_pitch_deg"].get<double>());
+  fmt::print(
+      "  0.2 g step: onset felt {:.3f} m/s^2, tilt rate max {:.4f} deg/s (limit {:.2f}), sustained pitch {:.3f} deg\n",
+      s["onset_specific_force_mps2"].get<double>(), s["max_tilt_rate_deg_s"].get<double>(),
+      s["tilt_rate_limit_deg_s"].get<double>(), s["sustained_pitch_deg"].get<double>());
   fmt::print("              surge max {:.4f} m, at release {:.5f} m, 80 s after release {:.5f} m, pitch {:.4f} deg\n",
              s["max_abs_x_m"].get<double>(), s["x_at_release_m"].get<double>(), s["x_at_end_m"].get<double>(),
              s["pitch_at_end_deg"].get<double>());
@@ -213,7 +226,8 @@ void run(const Options& o) {
 
 void add(CLI::App& app) {
   auto opt = std::make_shared<Options>();
-  CLI::App* c = app.add_subcommand("motion-check", "check the motion cueing (washout step, channel responses), with plots");
+  CLI::App* c =
+      app.add_subcommand("motion-check", "check the motion cueing (washout step, channel responses), with plots");
   c->add_option("--rig", opt->rig, "rig file with a [motion] section (default: built-in defaults)");
   c->add_option("--out", opt->out, "directory for the PNG plots");
   c->add_flag("--json", opt->json, "JSON output");

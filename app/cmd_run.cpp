@@ -56,7 +56,7 @@ struct Options {
   std::vector<std::string> visual_to;
   std::vector<std::string> test_faults;  // test builds only (tasks/test_faults.hpp)
   long long parent_pid = 0;
-  std::string ios;        // [ADDR:]PORT of the instructor's page; empty: none
+  std::string ios;  // [ADDR:]PORT of the instructor's page; empty: none
   std::string ios_token;
 };
 
@@ -102,9 +102,10 @@ void live_status(const rt::Executive& ex, void* user) {
     worst_us = std::max(worst_us, static_cast<double>(ex.stats(i).wakeup_max_ns.load(std::memory_order_relaxed)) / 1e3);
   }
   const bool frozen = live->sim->instructor().clock.at(ex.ticks_done()).frozen;
-  std::fprintf(stderr, "\r  t %6.1f s  %-15s  height over deck %6.1f m  to spot %6.1f m  misses %llu  worst wake-up %5.0f us ",
-               s.t_s, frozen ? "FROZEN" : pilot::to_string(static_cast<pilot::Phase>(s.pilot_phase)), s.wheel_height_over_deck_m,
-               std::hypot(s.rel_pos_m[0], s.rel_pos_m[1]), static_cast<unsigned long long>(misses), worst_us);
+  std::fprintf(
+      stderr, "\r  t %6.1f s  %-15s  height over deck %6.1f m  to spot %6.1f m  misses %llu  worst wake-up %5.0f us ",
+      s.t_s, frozen ? "FROZEN" : pilot::to_string(static_cast<pilot::Phase>(s.pilot_phase)), s.wheel_height_over_deck_m,
+      std::hypot(s.rel_pos_m[0], s.rel_pos_m[1]), static_cast<unsigned long long>(misses), worst_us);
 }
 
 // What a run is made of, checked before anything runs: a bad file, rig or
@@ -138,7 +139,8 @@ RunPlan plan_run(const Options& o) {
     if (!o.ios_token.empty() && o.ios_token.size() < 8) throw std::runtime_error("--ios-token: at least 8 characters");
     if (!is_loopback(p.ios->host) && p.ios->token.empty()) {
       throw std::runtime_error(fmt::format(
-          "--ios {}: serving beyond this machine needs a token (--ios-token, or token in the rig file's [ios])", o.ios));
+          "--ios {}: serving beyond this machine needs a token (--ios-token, or token in the rig file's [ios])",
+          o.ios));
     }
   }
   // Motion platform and control loader, if the rig file has them; their
@@ -260,7 +262,8 @@ void run(const Options& o) {
   }
   // What happens on the real clock, and when (run_events.hpp).
   std::unique_ptr<RunEventLog> events;
-  if (!p.fast) events = std::make_unique<RunEventLog>(p.dir + "/events.jsonl", sim, ex, inceptors.get(), &sim.instructor());
+  if (!p.fast)
+    events = std::make_unique<RunEventLog>(p.dir + "/events.jsonl", sim, ex, inceptors.get(), &sim.instructor());
   // The instructor's page (app/ios), served while the run goes on.
   std::unique_ptr<IosServer> ios;
   if (p.ios) {
@@ -313,7 +316,8 @@ void add_run(CLI::App& app) {
   auto* cmd = app.add_subcommand("run", "Fly a deck-landing scenario (default: port quarter, 12 kt, sea state 5)");
   cmd->add_option("--scenario", o.scenario, "Scenario file (default: config/scenarios/port-quarter-12kt.toml)");
   auto* rt_flag = cmd->add_flag("--realtime", o.realtime, "Run on the real clock (the default)");
-  cmd->add_flag("--fast", o.fast, "Run the same task table on the virtual clock, as fast as possible")->excludes(rt_flag);
+  cmd->add_flag("--fast", o.fast, "Run the same task table on the virtual clock, as fast as possible")
+      ->excludes(rt_flag);
   cmd->add_option("--duration-s", o.duration_s, "Time-out of the mission, seconds");
   cmd->add_option("--seed", o.seed, "Seed of the sea realisation");
   cmd->add_option("--report", o.report_dir, "Report directory (default: reports/<scenario>-<time>)");
@@ -321,7 +325,8 @@ void add_run(CLI::App& app) {
   cmd->add_option("--rt", o.rt, "Real-time policy: off | try | require");
   cmd->add_option("--rig", o.rig, "Inceptor rig file (default: the scenario's, config/rig/default.toml)");
   cmd->add_option("--visual-to", o.visual_to,
-                  "Visual destination protocol:host[:port] (repeatable; replaces the rig file's [visual] destinations, default hsim-visual:127.0.0.1:5600)");
+                  "Visual destination protocol:host[:port] (repeatable; replaces the rig file's [visual] destinations, "
+                  "default hsim-visual:127.0.0.1:5600)");
   cmd->add_flag("--json", o.json, "Print the summary as JSON on stdout");
   cmd->add_flag("--quiet", o.quiet, "No human output");
   cmd->add_flag("--no-plots", o.no_plots, "Skip the PNG plots");

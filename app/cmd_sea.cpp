@@ -32,7 +32,7 @@ constexpr double kKnot = 1852.0 / 3600.0;
 
 struct Options {
   int sea_state = 5;
-  double hs_m = 0.0;   // 0 = from the sea state
+  double hs_m = 0.0;  // 0 = from the sea state
   double tp_s = 0.0;
   std::string spectrum = "jonswap";
   double gamma = 3.3;
@@ -169,7 +169,8 @@ void run_sea(const Options& o) {
                  {"pitch_deg", params.monitor.pitch_limit_deg},
                  {"heave_rate_mps", params.monitor.heave_rate_limit_mps},
                  {"min_quiescent_s", params.monitor.min_quiescent_s}};
-  j["time_within_limits_frac"] = monitor.output().time_total_s > 0 ? monitor.output().time_within_s / monitor.output().time_total_s : 0.0;
+  j["time_within_limits_frac"] =
+      monitor.output().time_total_s > 0 ? monitor.output().time_within_s / monitor.output().time_total_s : 0.0;
   nlohmann::json qp = nlohmann::json::array();
   for (const auto& q : periods) qp.push_back({{"start_s", q.start_s}, {"duration_s", q.duration_s}});
   j["quiescent_periods"] = qp;
@@ -179,11 +180,12 @@ void run_sea(const Options& o) {
   if (!o.csv_file.empty()) {
     std::ofstream c(o.csv_file);
     if (!c) throw std::runtime_error("cannot write " + o.csv_file);
-    c << "t_s,ship_speed_kt,heave_spot_m,heave_rate_spot_mps,roll_deg,pitch_deg,wave_at_ship_m,energy_index,within_limits,cue\n";
+    c << "t_s,ship_speed_kt,heave_spot_m,heave_rate_spot_mps,roll_deg,pitch_deg,wave_at_ship_m,energy_index,within_"
+         "limits,cue\n";
     for (const Sample& r : rec)
       c << fmt::format("{:.3f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{},{}\n", r.t, r.speed_kt,
-                       r.heave_m - heave.mean(), r.heave_rate_mps, r.roll_deg, r.pitch_deg, r.wave_m, r.energy, r.within,
-                       r.cue);
+                       r.heave_m - heave.mean(), r.heave_rate_mps, r.roll_deg, r.pitch_deg, r.wave_m, r.energy,
+                       r.within, r.cue);
   }
   if (!o.plot_file.empty()) {
     // Labels padded to one length so the four panels share their x extent
@@ -192,7 +194,8 @@ void run_sea(const Options& o) {
       l.resize(12, ' ');
       return l;
     };
-    Series sv{label("speed"), {}, {}}, hv{label("heave"), {}, {}}, rv{label("roll"), {}, {}}, pv{label("pitch"), {}, {}};
+    Series sv{label("speed"), {}, {}}, hv{label("heave"), {}, {}}, rv{label("roll"), {}, {}},
+        pv{label("pitch"), {}, {}};
     for (std::size_t i = 0; i < rec.size(); i += 2) {
       const Sample& r = rec[i];
       for (Series* s : {&sv, &hv, &rv, &pv}) s->x.push_back(r.t);
@@ -207,7 +210,8 @@ void run_sea(const Options& o) {
     const double bar = std::max(roll.max_abs, params.monitor.roll_limit_deg) * 1.15;
     for (const auto& q : periods)
       bars.push_back({bars.empty() ? label("quiescent") : std::string(),
-                      {q.start_s, std::min(q.start_s + q.duration_s, rec.back().t)}, {bar, bar},
+                      {q.start_s, std::min(q.start_s + q.duration_s, rec.back().t)},
+                      {bar, bar},
                       "lines lw 5 lc rgb 'forest-green'"});
     const std::string title =
         fmt::format("Ship at {:.0f} kt, sea state {} (Hs {:.2f} m, Tp {:.1f} s), waves at {:.0f} deg relative, seed {}",
@@ -215,24 +219,28 @@ void run_sea(const Options& o) {
     std::vector<Panel> panels;
     panels.push_back({"Ship speed (low frequency + wave surge)", "t [s]", "speed [kt]", {sv}, {}});
     panels.push_back({"Heave at the landing spot", "t [s]", "heave [m]", {hv}, {}});
-    Panel rp{"Roll (limits dashed; quiescent periods of all three limits as green bars)", "t [s]", "roll [deg]", {rv}, {}};
+    Panel rp{
+        "Roll (limits dashed; quiescent periods of all three limits as green bars)", "t [s]", "roll [deg]", {rv}, {}};
     rp.series.insert(rp.series.end(), bars.begin(), bars.end());
     rp.hlines = {params.monitor.roll_limit_deg, -params.monitor.roll_limit_deg};
     panels.push_back(rp);
-    panels.push_back({"Pitch (limit dashed)", "t [s]", "pitch [deg]", {pv},
+    panels.push_back({"Pitch (limit dashed)",
+                      "t [s]",
+                      "pitch [deg]",
+                      {pv},
                       {params.monitor.pitch_limit_deg, -params.monitor.pitch_limit_deg}});
-    if (std::string err = plot_png(o.plot_file, title, panels); !err.empty())
-      throw std::runtime_error("plot: " + err);
+    if (std::string err = plot_png(o.plot_file, title, panels); !err.empty()) throw std::runtime_error("plot: " + err);
   }
 
   if (o.json) {
     std::cout << j.dump(2) << "\n";
     return;
   }
-  std::cout << fmt::format("hsim sea: {} at {:.1f} kt, sea state {} ({} Hs {:.2f} m, Tp {:.1f} s, cos^2s s = {:g}), "
-                           "waves at {:.0f} deg relative, {:.0f} s, seed {}\n",
-                           params.name, o.speed_kt, o.sea_state, o.spectrum, sp.hs_m, sp.tp_s, sp.spreading_s,
-                           o.wave_heading_deg, o.duration_s, o.seed);
+  std::cout << fmt::format(
+      "hsim sea: {} at {:.1f} kt, sea state {} ({} Hs {:.2f} m, Tp {:.1f} s, cos^2s s = {:g}), "
+      "waves at {:.0f} deg relative, {:.0f} s, seed {}\n",
+      params.name, o.speed_kt, o.sea_state, o.spectrum, sp.hs_m, sp.tp_s, sp.spreading_s, o.wave_heading_deg,
+      o.duration_s, o.seed);
   std::cout << fmt::format("  sea: {} components; Hs estimated from the record {:.2f} m\n", sea.size(),
                            j["hs_m_estimated"].get<double>());
   std::cout << fmt::format("  roll   rms {:5.2f} deg  max {:5.2f} deg   (natural period {:.1f} s)\n", roll.rms(),
@@ -240,13 +248,14 @@ void run_sea(const Options& o) {
   std::cout << fmt::format("  pitch  rms {:5.2f} deg  max {:5.2f} deg\n", pitch.rms(), pitch.max_abs);
   std::cout << fmt::format("  heave at the landing spot  rms {:.2f} m  max {:.2f} m; heave rate max {:.2f} m/s\n",
                            heave_rms, heave_max, heave_rate.max_abs);
-  std::cout << fmt::format("  within limits (roll {:g} deg, pitch {:g} deg, heave rate {:g} m/s): {:.1f}% of the time\n",
-                           params.monitor.roll_limit_deg, params.monitor.pitch_limit_deg,
-                           params.monitor.heave_rate_limit_mps, 100.0 * j["time_within_limits_frac"].get<double>());
+  std::cout << fmt::format(
+      "  within limits (roll {:g} deg, pitch {:g} deg, heave rate {:g} m/s): {:.1f}% of the time\n",
+      params.monitor.roll_limit_deg, params.monitor.pitch_limit_deg, params.monitor.heave_rate_limit_mps,
+      100.0 * j["time_within_limits_frac"].get<double>());
   std::cout << fmt::format("  quiescent periods (>= {:g} s): {}\n", params.monitor.min_quiescent_s, periods.size());
   for (const auto& q : periods) std::cout << fmt::format("    from {:7.1f} s for {:5.1f} s\n", q.start_s, q.duration_s);
-  std::cout << fmt::format("  compute: {:.2f} s ({:.2f} us per {:.1f} ms step)\n", cpu_s, j["compute_us_per_step"].get<double>(),
-                           o.dt_s * 1e3);
+  std::cout << fmt::format("  compute: {:.2f} s ({:.2f} us per {:.1f} ms step)\n", cpu_s,
+                           j["compute_us_per_step"].get<double>(), o.dt_s * 1e3);
 }
 
 void add_sea(CLI::App& app) {
@@ -254,8 +263,10 @@ void add_sea(CLI::App& app) {
   auto* cmd = app.add_subcommand("sea", "Simulate the ship alone in a seaway and report the deck motion");
   cmd->add_option("--sea-state", o.sea_state, "Sea state number, Bales (1983) North Atlantic table (2..8)")
       ->check(CLI::Range(2, 8));
-  cmd->add_option("--hs-m", o.hs_m, "Significant wave height, m (overrides the sea state's mean)")->check(CLI::PositiveNumber);
-  cmd->add_option("--tp-s", o.tp_s, "Peak period, s (overrides the sea state's most probable)")->check(CLI::PositiveNumber);
+  cmd->add_option("--hs-m", o.hs_m, "Significant wave height, m (overrides the sea state's mean)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--tp-s", o.tp_s, "Peak period, s (overrides the sea state's most probable)")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--spectrum", o.spectrum, "jonswap | pm (modified Pierson-Moskowitz)")
       ->check(CLI::IsMember({"jonswap", "pm"}));
   cmd->add_option("--gamma", o.gamma, "JONSWAP peak enhancement")->check(CLI::Range(1.0, 10.0));

@@ -73,8 +73,9 @@ void run_trim(const Options& o) {
   if (!o.json) {
     std::printf("%s, %.0f ft, heading %.0f deg, climb %.0f ft/min (%s)\n", model.params().name.c_str(), o.altitude_ft,
                 o.heading_deg, o.climb_fpm, path.c_str());
-    std::printf("%6s %4s %7s %7s %7s %7s %6s %6s %7s %7s %6s %8s %6s %7s %7s %6s %5s %6s\n", "kt", "ok", "coll", "long", "lat",
-                "tail", "pitch", "roll", "P kW", "Pmr kW", "Ptr kW", "T N", "cone", "lambda", "Omega", "hs a", "wake", "hs dw");
+    std::printf("%6s %4s %7s %7s %7s %7s %6s %6s %7s %7s %6s %8s %6s %7s %7s %6s %5s %6s\n", "kt", "ok", "coll", "long",
+                "lat", "tail", "pitch", "roll", "P kW", "Pmr kW", "Ptr kW", "T N", "cone", "lambda", "Omega", "hs a",
+                "wake", "hs dw");
   }
   bool all_ok = true;
   for (double v : speeds) {
@@ -88,22 +89,26 @@ void run_trim(const Options& o) {
     const nlohmann::json j = point_json(r, v);
     all.push_back(j);
     if (!o.json) {
-      std::printf("%6.1f %4s %7.2f %7.2f %7.2f %7.2f %6.2f %6.2f %7.0f %7.0f %6.0f %8.0f %6.2f %7.4f %7.3f %6.1f %5.2f %6.2f%s\n", v,
-                  r.converged ? "yes" : "NO", j["collective_deg"].get<double>(), j["long_cyclic_deg"].get<double>(),
-                  j["lat_cyclic_deg"].get<double>(), j["tail_collective_deg"].get<double>(), j["pitch_deg"].get<double>(),
-                  j["roll_deg"].get<double>(), j["power_kW"].get<double>(), j["main_rotor_power_kW"].get<double>(),
-                  j["tail_rotor_power_kW"].get<double>(), j["thrust_N"].get<double>(), j["coning_deg"].get<double>(),
-                  j["inflow_ratio"].get<double>(), j["rotor_speed_radps"].get<double>(),
-                  j["stabilizer_angle_of_attack_deg"].get<double>(), j["stabilizer_in_wake"].get<double>(),
-                  j["stabilizer_downwash_mps"].get<double>(), r.converged ? "" : fmt::format("  ({})", r.message).c_str());
+      std::printf(
+          "%6.1f %4s %7.2f %7.2f %7.2f %7.2f %6.2f %6.2f %7.0f %7.0f %6.0f %8.0f %6.2f %7.4f %7.3f %6.1f %5.2f "
+          "%6.2f%s\n",
+          v, r.converged ? "yes" : "NO", j["collective_deg"].get<double>(), j["long_cyclic_deg"].get<double>(),
+          j["lat_cyclic_deg"].get<double>(), j["tail_collective_deg"].get<double>(), j["pitch_deg"].get<double>(),
+          j["roll_deg"].get<double>(), j["power_kW"].get<double>(), j["main_rotor_power_kW"].get<double>(),
+          j["tail_rotor_power_kW"].get<double>(), j["thrust_N"].get<double>(), j["coning_deg"].get<double>(),
+          j["inflow_ratio"].get<double>(), j["rotor_speed_radps"].get<double>(),
+          j["stabilizer_angle_of_attack_deg"].get<double>(), j["stabilizer_in_wake"].get<double>(),
+          j["stabilizer_downwash_mps"].get<double>(), r.converged ? "" : fmt::format("  ({})", r.message).c_str());
       std::fflush(stdout);
     }
   }
-  if (o.json) std::cout << (o.sweep.empty() ? all[0] : all).dump(2) << "\n";
+  if (o.json)
+    std::cout << (o.sweep.empty() ? all[0] : all).dump(2) << "\n";
   else
-    std::printf("angles in deg (blade pitch at 0.75 R; long = theta1s, lat = theta1c, rotor azimuth convention); hs a: the\n"
-                "horizontal stabilizer's angle of attack, wake: how far it is in the main rotor's wake (0-1), hs dw: the\n"
-                "wake's downwash on it, m/s\n");
+    std::printf(
+        "angles in deg (blade pitch at 0.75 R; long = theta1s, lat = theta1c, rotor azimuth convention); hs a: the\n"
+        "horizontal stabilizer's angle of attack, wake: how far it is in the main rotor's wake (0-1), hs dw: the\n"
+        "wake's downwash on it, m/s\n");
   if (!all_ok) exit_code() = 3;
 }
 

@@ -79,7 +79,8 @@ class SyntheticInceptor {
 
 class Dynamics final : public rt::Task {
  public:
-  Dynamics(const rt::Latest<Sample>& in, rt::Latest<DynState>& out, rt::Nanos load_ns) : in_(in), out_(out), load_ns_(load_ns) {}
+  Dynamics(const rt::Latest<Sample>& in, rt::Latest<DynState>& out, rt::Nanos load_ns)
+      : in_(in), out_(out), load_ns_(load_ns) {}
   void step(const rt::TickContext& ctx) noexcept override {
     Sample s;
     in_.read(s);
@@ -174,7 +175,8 @@ double us(double ns) { return ns / 1e3; }
 void run_visual_check(const Options& o) {
   config::ExecutiveConfig ecfg =
       config::load_executive_config(config::default_executive_path(), config::default_aircraft_path());
-  if (!o.rt.empty() && !rt::parse_rt_policy(o.rt, ecfg.rt)) throw std::runtime_error("--rt must be off, try or require");
+  if (!o.rt.empty() && !rt::parse_rt_policy(o.rt, ecfg.rt))
+    throw std::runtime_error("--rt must be off, try or require");
   config::VisualConfig vcfg;
   if (!o.rig.empty()) {
     config::Document doc(o.rig);
@@ -270,15 +272,25 @@ void run_visual_check(const Options& o) {
     };
     const double budget = us(static_cast<double>(dt));
     double peak = 1.0;
-    Panel p{"stick-to-display latency per visual frame: dynamics read -> first datagram out", "latency [us]", "frames", {}, {}};
+    Panel p{"stick-to-display latency per visual frame: dynamics read -> first datagram out",
+            "latency [us]",
+            "frames",
+            {},
+            {}};
     p.series.push_back(to_series(m.latency(), static_cast<std::size_t>(budget * 1.2), peak));
-    p.series.push_back(Series{fmt::format("budget one dt = {:.0f} us", budget), {budget, budget}, {0.0, peak}, "lines"});
+    p.series.push_back(
+        Series{fmt::format("budget one dt = {:.0f} us", budget), {budget, budget}, {0.0, peak}, "lines"});
     double peak_a = 1.0;
-    Panel a{fmt::format("input age at the dynamics read (synthetic 250 Hz inceptor thread: publish -> read); {} frames above {} ms not shown",
+    Panel a{fmt::format("input age at the dynamics read (synthetic 250 Hz inceptor thread: publish -> read); {} frames "
+                        "above {} ms not shown",
                         m.input_age().overflow(), hal::LatencyMonitor::kBins / 1000),
-            "age [us]", "frames", {}, {}};
+            "age [us]",
+            "frames",
+            {},
+            {}};
     a.series.push_back(to_series(m.input_age(), hal::LatencyMonitor::kBins - 1, peak_a));
-    const std::string err = plot_png(o.png, fmt::format("hsim visual-check: {} frames, {} budget violations", m.frames(), m.violations()), {p, a});
+    const std::string err = plot_png(
+        o.png, fmt::format("hsim visual-check: {} frames, {} budget violations", m.frames(), m.violations()), {p, a});
     if (!err.empty()) std::fprintf(stderr, "hsim visual-check: plot: %s\n", err.c_str());
   }
   if (o.json) {
@@ -291,17 +303,21 @@ void run_visual_check(const Options& o) {
       "max {:.0f} us  budget {:.0f} us\n",
       m.frames(), m.latency().percentile_us(0.5), m.latency().percentile_us(0.99),
       us(static_cast<double>(m.worst_latency_ns())), us(static_cast<double>(dt)));
-  std::cout << fmt::format("budget violations {} (late release {}, long step {}, preemption {}, slow send {}), unmeasured {}\n",
-                           m.violations(), m.violations_by(hal::LatencyCause::kLateRelease),
-                           m.violations_by(hal::LatencyCause::kLongStep), m.violations_by(hal::LatencyCause::kPreemption),
-                           m.violations_by(hal::LatencyCause::kSlowSend), m.unmeasured());
+  std::cout << fmt::format(
+      "budget violations {} (late release {}, long step {}, preemption {}, slow send {}), unmeasured {}\n",
+      m.violations(), m.violations_by(hal::LatencyCause::kLateRelease), m.violations_by(hal::LatencyCause::kLongStep),
+      m.violations_by(hal::LatencyCause::kPreemption), m.violations_by(hal::LatencyCause::kSlowSend), m.unmeasured());
   std::cout << fmt::format(
       "where it goes (mean/max us): step CPU {:.0f}/{:.0f}, step preempted {:.0f}/{:.0f}, wait for the visual job "
       "{:.0f}/{:.0f}, encode+send {:.0f}/{:.0f}\n",
-      us(m.part_mean_ns(hal::LatencyCause::kLongStep)), us(static_cast<double>(m.part(hal::LatencyCause::kLongStep).max_ns)),
-      us(m.part_mean_ns(hal::LatencyCause::kPreemption)), us(static_cast<double>(m.part(hal::LatencyCause::kPreemption).max_ns)),
-      us(m.part_mean_ns(hal::LatencyCause::kLateRelease)), us(static_cast<double>(m.part(hal::LatencyCause::kLateRelease).max_ns)),
-      us(m.part_mean_ns(hal::LatencyCause::kSlowSend)), us(static_cast<double>(m.part(hal::LatencyCause::kSlowSend).max_ns)));
+      us(m.part_mean_ns(hal::LatencyCause::kLongStep)),
+      us(static_cast<double>(m.part(hal::LatencyCause::kLongStep).max_ns)),
+      us(m.part_mean_ns(hal::LatencyCause::kPreemption)),
+      us(static_cast<double>(m.part(hal::LatencyCause::kPreemption).max_ns)),
+      us(m.part_mean_ns(hal::LatencyCause::kLateRelease)),
+      us(static_cast<double>(m.part(hal::LatencyCause::kLateRelease).max_ns)),
+      us(m.part_mean_ns(hal::LatencyCause::kSlowSend)),
+      us(static_cast<double>(m.part(hal::LatencyCause::kSlowSend).max_ns)));
   std::cout << fmt::format("input age (receive -> read): p50 {:.0f} us  p99 {:.0f} us  max {:.0f} us\n",
                            m.input_age().percentile_us(0.5), m.input_age().percentile_us(0.99),
                            us(static_cast<double>(m.input_age().max_ns())));
@@ -311,9 +327,9 @@ void run_visual_check(const Options& o) {
   for (std::size_t i = 0; i < link.destination_count(); ++i) {
     const auto& d = link.destination(i);
     const auto& s = link.stats(i);
-    std::cout << fmt::format("  {} -> {}:{}  sent {}  refused {}  would-block {}  errors {}\n", hal::to_string(d.protocol),
-                             d.host, d.port, s.datagrams_sent.load(), s.dropped_refused.load(),
-                             s.dropped_would_block.load(), s.errors.load());
+    std::cout << fmt::format("  {} -> {}:{}  sent {}  refused {}  would-block {}  errors {}\n",
+                             hal::to_string(d.protocol), d.host, d.port, s.datagrams_sent.load(),
+                             s.dropped_refused.load(), s.dropped_would_block.load(), s.errors.load());
   }
 }
 
@@ -322,9 +338,11 @@ void add_visual_check(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "visual-check", "Run the visual link in the executive with a synthetic helicopter; report latency and drops");
   cmd->add_option("--duration-s", o.duration_s, "Run length, seconds")->check(CLI::PositiveNumber);
-  cmd->add_option("--load-us", o.load_us, "CPU cost of the synthetic dynamics job, microseconds")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--load-us", o.load_us, "CPU cost of the synthetic dynamics job, microseconds")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--rig", o.rig, "Rig file whose [visual] section gives the destinations");
-  cmd->add_option("--to", o.to, "Destination protocol:host:port (repeatable; overrides --rig), e.g. hsim-visual:127.0.0.1:5600");
+  cmd->add_option("--to", o.to,
+                  "Destination protocol:host:port (repeatable; overrides --rig), e.g. hsim-visual:127.0.0.1:5600");
   cmd->add_option("--rt", o.rt, "Real-time policy: off | try | require (default: executive.toml)");
   cmd->add_option("--png", o.png, "Write latency and input-age histograms to this PNG");
   cmd->add_flag("--json", o.json, "Machine-readable output");

@@ -57,7 +57,8 @@ constexpr std::size_t kMaxEventRows = 5000;
 void write_debrief_page(const std::string& dir, const nlohmann::json& s) {
   std::string h;
   const std::string scenario = s.value("scenario", std::string("?"));
-  h += "<!doctype html><html><head><meta charset='utf-8'><title>hsim run: " + esc(scenario) + "</title>\n"
+  h += "<!doctype html><html><head><meta charset='utf-8'><title>hsim run: " + esc(scenario) +
+       "</title>\n"
        "<style>body{font-family:sans-serif;max-width:1300px;margin:1em auto}table{border-collapse:collapse}"
        "td,th{border:1px solid #bbb;padding:2px 6px;font-size:13px;text-align:left}th{background:#eee}"
        "img{max-width:100%}</style></head><body>\n";
@@ -75,15 +76,17 @@ void write_debrief_page(const std::string& dir, const nlohmann::json& s) {
   }
   if (s.contains("run")) {
     const auto& r = s["run"];
-    h += fmt::format("<p>started {}, ended {} by {}; seed {}</p>\n", esc(text(r.value("started_utc", nlohmann::json("")))),
-                     esc(text(r.value("ended_utc", nlohmann::json("")))), esc(text(r.value("ended_by", nlohmann::json("")))),
-                     esc(text(s.value("seed", nlohmann::json(0)))));
+    h += fmt::format("<p>started {}, ended {} by {}; seed {}</p>\n",
+                     esc(text(r.value("started_utc", nlohmann::json("")))),
+                     esc(text(r.value("ended_utc", nlohmann::json("")))),
+                     esc(text(r.value("ended_by", nlohmann::json("")))), esc(text(s.value("seed", nlohmann::json(0)))));
   }
   h += "<p>Data: <a href='summary.json'>summary.json</a>";
   for (const char* f : {"history.csv", "events.jsonl"}) {
     if (std::filesystem::exists(dir + "/" + f)) h += fmt::format(", <a href='{0}'>{0}</a>", f);
   }
-  h += "; the latency report, when <code>tools/latency/report</code> has made it: <a href='latency.html'>latency.html</a></p>\n";
+  h += "; the latency report, when <code>tools/latency/report</code> has made it: <a "
+       "href='latency.html'>latency.html</a></p>\n";
 
   if (s.contains("ios")) {
     const auto& ios = s["ios"];
@@ -102,7 +105,8 @@ void write_debrief_page(const std::string& dir, const nlohmann::json& s) {
   }
 
   h += "<h2>Plots</h2>\n";
-  for (const char* p : {"approach.png", "ship.png", "controls.png", "helicopter.png", "executive.png", "latency.png", "tasks.png"}) {
+  for (const char* p :
+       {"approach.png", "ship.png", "controls.png", "helicopter.png", "executive.png", "latency.png", "tasks.png"}) {
     if (std::filesystem::exists(dir + "/" + p)) h += fmt::format("<p><img src='{0}' alt='{0}'></p>\n", p);
   }
 
@@ -116,8 +120,10 @@ void write_debrief_page(const std::string& dir, const nlohmann::json& s) {
       if (rows.size() >= kMaxEventRows) continue;
       try {
         const nlohmann::json e = nlohmann::json::parse(line);
-        const std::string t = e.contains("t_s") && e["t_s"].is_number() ? fmt::format("{:.3f}", e["t_s"].get<double>()) : "-";
-        rows.push_back(row({t, text(e.value("source", nlohmann::json(""))), text(e.value("event", nlohmann::json(""))), details(e)}));
+        const std::string t =
+            e.contains("t_s") && e["t_s"].is_number() ? fmt::format("{:.3f}", e["t_s"].get<double>()) : "-";
+        rows.push_back(row(
+            {t, text(e.value("source", nlohmann::json(""))), text(e.value("event", nlohmann::json(""))), details(e)}));
       } catch (const std::exception&) {
         rows.push_back(row({"-", "?", "unreadable line", line}));
       }

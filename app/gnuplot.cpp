@@ -22,8 +22,8 @@ std::string quote(const std::string& s) {
 }
 }  // namespace
 
-std::string plot_png(const std::string& path, const std::string& title, const std::vector<Panel>& panels,
-                     int width_px, int panel_height_px) {
+std::string plot_png(const std::string& path, const std::string& title, const std::vector<Panel>& panels, int width_px,
+                     int panel_height_px) {
   if (panels.empty()) return "nothing to plot";
   namespace fs = std::filesystem;
   const fs::path out(path);
@@ -36,7 +36,8 @@ std::string plot_png(const std::string& path, const std::string& title, const st
     for (const Panel& p : panels) {
       for (const Series& s : p.series) {
         if (s.x.empty() || s.y.empty()) continue;  // no block: gnuplot merges empty ones
-        for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) d << fmt::format("{:.9g} {:.9g}\n", s.x[i], s.y[i]);
+        for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i)
+          d << fmt::format("{:.9g} {:.9g}\n", s.x[i], s.y[i]);
         d << "\n\n";  // gnuplot data block separator (index)
       }
     }

@@ -18,11 +18,11 @@ struct Panel {
   std::string xlabel;
   std::string ylabel;
   std::vector<Series> series;
-  std::vector<double> hlines;  // horizontal reference lines (limits)
-  bool polar = false;          // x = angle in degrees, y = radius
-  double polar_r_max = 0.0;    // polar: radius of the outer circle (0 = gnuplot's choice)
-  bool log_y = false;          // logarithmic y axis (histograms with long tails)
-  bool log_x = false;          // logarithmic x axis (frequency responses)
+  std::vector<double> hlines;       // horizontal reference lines (limits)
+  bool polar = false;               // x = angle in degrees, y = radius
+  double polar_r_max = 0.0;         // polar: radius of the outer circle (0 = gnuplot's choice)
+  bool log_y = false;               // logarithmic y axis (histograms with long tails)
+  bool log_x = false;               // logarithmic x axis (frequency responses)
   double x_min = 0.0, x_max = 0.0;  // the x range (both 0: gnuplot's choice)
 };
 

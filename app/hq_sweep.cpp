@@ -29,12 +29,12 @@ namespace {
 // keep the aircraft near trim as a test pilot does; on it only a slow
 // attitude (or height) hold, its crossover near 0.1 rad/s, below the band.
 struct PilotGains {
-  double att = 0.8, rate = 0.4;            // pitch and roll, off-axis
-  double heading = 0.6, yaw_rate = 0.6;    // pedal, off-axis
-  double height = 0.01, climb = 0.05;      // collective, off-axis
-  double speed = 0.02;                     // cyclic per m/s of ground speed from trim (the hover's position)
-  double on_axis = 0.5;                    // the swept axis's holds, as a fraction of the off-axis ones
-  double on_axis_height = 0.002;           // collective per metre when heave is swept
+  double att = 0.8, rate = 0.4;          // pitch and roll, off-axis
+  double heading = 0.6, yaw_rate = 0.6;  // pedal, off-axis
+  double height = 0.01, climb = 0.05;    // collective, off-axis
+  double speed = 0.02;                   // cyclic per m/s of ground speed from trim (the hover's position)
+  double on_axis = 0.5;                  // the swept axis's holds, as a fraction of the off-axis ones
+  double on_axis_height = 0.002;         // collective per metre when heave is swept
 };
 
 }  // namespace
@@ -76,8 +76,10 @@ SweepRecord fly_sweep(const heli::Model& model, const heli::TrimResult& trim, co
   const auto n = static_cast<std::size_t>(std::ceil(total_s / dt));
   rec.input.reserve(n / kRecordEvery + 1);
   rec.response.reserve(n / kRecordEvery + 1);
-  const std::size_t on = spec.axis == SweepAxis::kPitch ? 0 : spec.axis == SweepAxis::kRoll ? 1
-                         : spec.axis == SweepAxis::kHeave ? 2 : 3;
+  const std::size_t on = spec.axis == SweepAxis::kPitch   ? 0
+                         : spec.axis == SweepAxis::kRoll  ? 1
+                         : spec.axis == SweepAxis::kHeave ? 2
+                                                          : 3;
   for (std::size_t i = 0; i < n; ++i) {
     const double t = static_cast<double>(i) * dt;
     const frames::Euler e = frames::euler_from_quat(s.body.q_world_body);

@@ -31,17 +31,17 @@ struct SweepSpec {
   // and mix, in whole ticks.
   std::optional<control_system::ControlSystemParams> control_system;
   std::size_t added_delay_ticks = 0;
-  hsim::hq::Chirp chirp;          // its amplitude in inceptor units (fraction of travel)
-  double hold_s = 3.0;            // trim held before and after the chirp
+  hsim::hq::Chirp chirp;  // its amplitude in inceptor units (fraction of travel)
+  double hold_s = 3.0;    // trim held before and after the chirp
 };
 
 struct SweepRecord {
-  double dt_s = 0.0;               // of the samples below
-  std::vector<double> input;       // on-axis inceptor from trim, % of travel, signed so the response is positive
-  std::vector<double> response;    // pitch and roll attitude, heading (deg); climb rate (m/s) for heave
-  std::vector<double> off_axis;    // roll for a pitch sweep, pitch for a roll sweep (deg); else empty
+  double dt_s = 0.0;                 // of the samples below
+  std::vector<double> input;         // on-axis inceptor from trim, % of travel, signed so the response is positive
+  std::vector<double> response;      // pitch and roll attitude, heading (deg); climb rate (m/s) for heave
+  std::vector<double> off_axis;      // roll for a pitch sweep, pitch for a roll sweep (deg); else empty
   double worst_excursion_deg = 0.0;  // of the attitudes from trim, the largest
-  std::string failure;             // the model stopped (its status), or empty
+  std::string failure;               // the model stopped (its status), or empty
 };
 
 SweepRecord fly_sweep(const heli::Model& model, const heli::TrimResult& trim, const heli::TrimTarget& target,

@@ -43,8 +43,13 @@ nlohmann::json age_json(const hal::InputAgeStats& a) {
     const rt::Nanos v = a.quantile_ns(p);
     return v == INT64_MAX ? nlohmann::json(nullptr) : nlohmann::json(us(v));
   };
-  return {{"steps", a.count()},       {"p50_us", q(0.50)},        {"p99_us", q(0.99)}, {"max_us", us(a.max_ns())},
-          {"mean_us", a.mean_ns() / 1e3}, {"bin_us", us(hal::InputAgeStats::kBinNs)}, {"negative", a.negative()},
+  return {{"steps", a.count()},
+          {"p50_us", q(0.50)},
+          {"p99_us", q(0.99)},
+          {"max_us", us(a.max_ns())},
+          {"mean_us", a.mean_ns() / 1e3},
+          {"bin_us", us(hal::InputAgeStats::kBinNs)},
+          {"negative", a.negative()},
           // Ages beyond the histogram (200 ms): a quantile that falls there is null.
           {"beyond_range", a.overflow()}};
 }
@@ -109,7 +114,8 @@ nlohmann::json InceptorRun::report(const tasks::Simulation& sim) {
                         {"sequence_gaps", sc.sequence_gaps},
                         {"kernel_drops", sc.kernel_drops},
                         {"no_timestamp", sc.no_timestamp}};
-    if (const hal::InputAgeStats* a = sim.input_age() != nullptr ? sim.input_age()->device(d) : nullptr; a != nullptr) s["input_age"] = age_json(*a);
+    if (const hal::InputAgeStats* a = sim.input_age() != nullptr ? sim.input_age()->device(d) : nullptr; a != nullptr)
+      s["input_age"] = age_json(*a);
     sources.push_back(s);
   }
   nlohmann::json events = nlohmann::json::array();

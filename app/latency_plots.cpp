@@ -63,19 +63,28 @@ std::string write_latency_plots(const std::string& dir, const tasks::Simulation&
     const double budget_us = static_cast<double>(lm->budget_ns()) / 1e3;
     const double lmax = std::max(budget_us, static_cast<double>(l.max_ns()) / 1e3);
     Series ls = rebin("frames", H::kBins, 1.0, merge_for(lmax, 1.0, H::kBins), [&](std::size_t b) { return l.bin(b); });
-    Panel p{fmt::format("Stick-to-display inside hsim (dynamics read -> first datagram sent): {} frames, p50 {:.0f} us, "
-                        "p99 {:.0f} us, max {:.0f} us, {} over the budget{}",
-                        l.count(), l.percentile_us(0.5), l.percentile_us(0.99), static_cast<double>(l.max_ns()) / 1e3,
-                        lm->violations(), beyond(l.overflow(), static_cast<double>(H::kBins))),
-            "us", "frames", {ls, vline(fmt::format("budget, one dt ({:.0f} us)", budget_us), budget_us, peak(ls))}, {}};
+    Panel p{
+        fmt::format("Stick-to-display inside hsim (dynamics read -> first datagram sent): {} frames, p50 {:.0f} us, "
+                    "p99 {:.0f} us, max {:.0f} us, {} over the budget{}",
+                    l.count(), l.percentile_us(0.5), l.percentile_us(0.99), static_cast<double>(l.max_ns()) / 1e3,
+                    lm->violations(), beyond(l.overflow(), static_cast<double>(H::kBins))),
+        "us",
+        "frames",
+        {ls, vline(fmt::format("budget, one dt ({:.0f} us)", budget_us), budget_us, peak(ls))},
+        {}};
     p.log_y = true;
     lp.push_back(p);
     const H& a = lm->input_age();
     const double amax = static_cast<double>(a.max_ns()) / 1e3;
-    Panel pa{fmt::format("Input age at the dynamics read, per visual frame (kernel receive -> read): p50 {:.0f} us, p99 {:.0f} us, "
-                         "max {:.0f} us{}",
-                         a.percentile_us(0.5), a.percentile_us(0.99), amax, beyond(a.overflow(), static_cast<double>(H::kBins))),
-             "us", "frames", {rebin("frames", H::kBins, 1.0, merge_for(amax, 1.0, H::kBins), [&](std::size_t b) { return a.bin(b); })}, {}};
+    Panel pa{
+        fmt::format(
+            "Input age at the dynamics read, per visual frame (kernel receive -> read): p50 {:.0f} us, p99 {:.0f} us, "
+            "max {:.0f} us{}",
+            a.percentile_us(0.5), a.percentile_us(0.99), amax, beyond(a.overflow(), static_cast<double>(H::kBins))),
+        "us",
+        "frames",
+        {rebin("frames", H::kBins, 1.0, merge_for(amax, 1.0, H::kBins), [&](std::size_t b) { return a.bin(b); })},
+        {}};
     pa.log_y = true;
     lp.push_back(pa);
     Series ph{"frames", {}, {}, "impulses lw 6"};
@@ -85,7 +94,13 @@ std::string write_latency_plots(const std::string& dir, const tasks::Simulation&
         ph.y.push_back(static_cast<double>(n));
       }
     }
-    lp.push_back({"Decimation phase: dynamics steps from the first read of the sample to the frame (last bin: 63 or more, a sample held)", "ticks", "frames", {ph}, {}});
+    lp.push_back(
+        {"Decimation phase: dynamics steps from the first read of the sample to the frame (last bin: 63 or more, a "
+         "sample held)",
+         "ticks",
+         "frames",
+         {ph},
+         {}});
   }
   const hal::InputAgeMeter* age = sim.input_age();
   for (std::size_t d = 0; age != nullptr && d < age->devices(); ++d) {
@@ -94,26 +109,37 @@ std::string write_latency_plots(const std::string& dir, const tasks::Simulation&
     const double bin_us = static_cast<double>(hal::InputAgeStats::kBinNs) / 1e3;
     const double amax = static_cast<double>(s->max_ns()) / 1e3;
     const std::string name = d < source_names.size() ? source_names[d] : fmt::format("{}", d);
-    Panel p{fmt::format("Input age at the dynamics task, source '{}' (every step): p50 {:.0f} us, p99 {:.0f} us, max {:.0f} us{}",
-                        name, static_cast<double>(s->quantile_ns(0.5)) / 1e3, static_cast<double>(s->quantile_ns(0.99)) / 1e3, amax,
-                        beyond(s->overflow(), static_cast<double>(hal::InputAgeStats::kBins) * bin_us)),
-            "us", "steps", {rebin("steps", hal::InputAgeStats::kBins, bin_us, merge_for(amax, bin_us, hal::InputAgeStats::kBins), [&](std::size_t b) { return s->bin(b); })},
-            {}};
+    Panel p{
+        fmt::format(
+            "Input age at the dynamics task, source '{}' (every step): p50 {:.0f} us, p99 {:.0f} us, max {:.0f} us{}",
+            name, static_cast<double>(s->quantile_ns(0.5)) / 1e3, static_cast<double>(s->quantile_ns(0.99)) / 1e3, amax,
+            beyond(s->overflow(), static_cast<double>(hal::InputAgeStats::kBins) * bin_us)),
+        "us",
+        "steps",
+        {rebin("steps", hal::InputAgeStats::kBins, bin_us, merge_for(amax, bin_us, hal::InputAgeStats::kBins),
+               [&](std::size_t b) { return s->bin(b); })},
+        {}};
     p.log_y = true;
     lp.push_back(p);
   }
   if (const hal::InputAgeStats* f = age != nullptr ? &age->first_read() : nullptr; f != nullptr && f->count() != 0) {
     const double bin_us = static_cast<double>(hal::InputAgeStats::kBinNs) / 1e3;
     const double amax = static_cast<double>(f->max_ns()) / 1e3;
-    Panel p{fmt::format("Input age of each new inceptor sample at its first dynamics read: p50 {:.0f} us, p99 {:.0f} us, max {:.0f} us",
-                        static_cast<double>(f->quantile_ns(0.5)) / 1e3, static_cast<double>(f->quantile_ns(0.99)) / 1e3, amax),
-            "us", "samples", {rebin("samples", hal::InputAgeStats::kBins, bin_us, merge_for(amax, bin_us, hal::InputAgeStats::kBins), [&](std::size_t b) { return f->bin(b); })},
+    Panel p{fmt::format("Input age of each new inceptor sample at its first dynamics read: p50 {:.0f} us, p99 {:.0f} "
+                        "us, max {:.0f} us",
+                        static_cast<double>(f->quantile_ns(0.5)) / 1e3, static_cast<double>(f->quantile_ns(0.99)) / 1e3,
+                        amax),
+            "us",
+            "samples",
+            {rebin("samples", hal::InputAgeStats::kBins, bin_us, merge_for(amax, bin_us, hal::InputAgeStats::kBins),
+                   [&](std::size_t b) { return f->bin(b); })},
             {}};
     p.log_y = true;
     lp.push_back(p);
   }
   if (!lp.empty()) {
-    if (std::string e = plot_png(dir + "/latency.png", "Latency: stick-to-display and input age", lp, 1200, 260); !e.empty()) {
+    if (std::string e = plot_png(dir + "/latency.png", "Latency: stick-to-display and input age", lp, 1200, 260);
+        !e.empty()) {
       errors += "latency.png: " + e + "; ";
     }
   }
@@ -122,15 +148,21 @@ std::string write_latency_plots(const std::string& dir, const tasks::Simulation&
   for (const rt::TaskReport& r : ex.reports()) {
     const auto& h = r.stats->response_hist;
     const double rmax = static_cast<double>(h.max_ns()) / 1e3;
-    Panel p{fmt::format("{}: response time (release -> end of job), {} jobs, p50 {:.0f} us, p99 {:.0f} us, max {:.0f} us{}", r.name,
-                        h.count(), h.percentile_us(0.5), h.percentile_us(0.99), rmax,
-                        beyond(h.overflow(), static_cast<double>(rt::kHistogramBins))),
-            "us", "jobs", {rebin(r.name, rt::kHistogramBins, 1.0, merge_for(rmax, 1.0, rt::kHistogramBins), [&](std::size_t b) { return h.bin(b); })}, {}};
+    Panel p{
+        fmt::format("{}: response time (release -> end of job), {} jobs, p50 {:.0f} us, p99 {:.0f} us, max {:.0f} us{}",
+                    r.name, h.count(), h.percentile_us(0.5), h.percentile_us(0.99), rmax,
+                    beyond(h.overflow(), static_cast<double>(rt::kHistogramBins))),
+        "us",
+        "jobs",
+        {rebin(r.name, rt::kHistogramBins, 1.0, merge_for(rmax, 1.0, rt::kHistogramBins),
+               [&](std::size_t b) { return h.bin(b); })},
+        {}};
     p.log_y = true;
     tp.push_back(p);
   }
   if (!tp.empty()) {
-    if (std::string e = plot_png(dir + "/tasks.png", "Response time per task", tp, 1200, 220); !e.empty()) errors += "tasks.png: " + e + "; ";
+    if (std::string e = plot_png(dir + "/tasks.png", "Response time per task", tp, 1200, 220); !e.empty())
+      errors += "tasks.png: " + e + "; ";
   }
   return errors;
 }

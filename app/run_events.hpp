@@ -81,9 +81,9 @@ class RunEventLog {
   struct Burst {
     const char* source;
     const char* event;
-    std::string detail;         // e.g. the destination
-    std::uint64_t last = 0;     // counter at the previous poll
-    std::uint64_t at_begin = 0; // counter before the burst
+    std::string detail;          // e.g. the destination
+    std::uint64_t last = 0;      // counter at the previous poll
+    std::uint64_t at_begin = 0;  // counter before the burst
     bool active = false;
     std::int64_t began_ns = 0, last_change_ns = 0;
   };
@@ -108,15 +108,15 @@ class RunEventLog {
   std::thread thread_;
   mutable std::mutex kept_mutex_;  // the lines kept for lines_since() and the commands
   std::deque<std::string> kept_;
-  std::uint64_t kept_first_ = 0;   // number of kept_.front()
+  std::uint64_t kept_first_ = 0;  // number of kept_.front()
   nlohmann::json commands_ = nlohmann::json::array();
 
   // What the previous poll saw.
   int phase_ = -1;
   int result_ = -1;
   bool taken_over_ = false;
-  std::vector<std::uint32_t> logged_;                // per task: miss log entries written
-  std::vector<std::vector<std::uint64_t>> causes_;   // per task, per cause: misses written
+  std::vector<std::uint32_t> logged_;               // per task: miss log entries written
+  std::vector<std::vector<std::uint64_t>> causes_;  // per task, per cause: misses written
   std::size_t inceptor_events_ = 0;
   Burst inceptor_rejected_{"inceptors", "inputs_rejected", {}};
   std::vector<Burst> visual_refused_, visual_errors_;

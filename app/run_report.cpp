@@ -79,17 +79,23 @@ void add_rig_sections(nlohmann::json& j, const tasks::Simulation& sim) {
   }
 }
 
-std::string make_plots(const std::string& dir, const HistoryFile& t, const mission::MissionStatus& m, const rt::Executive& ex) {
+std::string make_plots(const std::string& dir, const HistoryFile& t, const mission::MissionStatus& m,
+                       const rt::Executive& ex) {
   std::string errors;
   auto keep = [&](const std::string& e) {
     if (!e.empty()) errors += e + "; ";
   };
   // Figures 12-15 of the reference paper: ship speed, heave, roll, pitch.
-  keep(plot_png(dir + "/ship.png", "Ship motion",
-                {{"Ship speed", "t [s]", "kt", {series(t, "ship_speed_kt", "speed")}, {}},
-                 {"Heave of the ship reference point", "t [s]", "m (down +)", {series(t, "ship_heave_m", "heave")}, {}},
-                 {"Roll at the landing spot (limit 3 deg)", "t [s]", "deg", {series(t, "deck_roll_deg", "roll")}, {-3.0, 3.0}},
-                 {"Pitch at the landing spot (limit 3 deg)", "t [s]", "deg", {series(t, "deck_pitch_deg", "pitch")}, {-3.0, 3.0}}}));
+  keep(plot_png(
+      dir + "/ship.png", "Ship motion",
+      {{"Ship speed", "t [s]", "kt", {series(t, "ship_speed_kt", "speed")}, {}},
+       {"Heave of the ship reference point", "t [s]", "m (down +)", {series(t, "ship_heave_m", "heave")}, {}},
+       {"Roll at the landing spot (limit 3 deg)", "t [s]", "deg", {series(t, "deck_roll_deg", "roll")}, {-3.0, 3.0}},
+       {"Pitch at the landing spot (limit 3 deg)",
+        "t [s]",
+        "deg",
+        {series(t, "deck_pitch_deg", "pitch")},
+        {-3.0, 3.0}}}));
   // Figures 16-21: helicopter X, Y, Vy, Z, Vz relative to the deck, touchdown marked.
   Panel td{"Wheel height over the deck", "t [s]", "m", {series(t, "wheel_height_m", "height")}, {0.0}};
   if (m.landing.touched_down) {
@@ -100,16 +106,37 @@ std::string make_plots(const std::string& dir, const HistoryFile& t, const missi
                  {"Y (to starboard)", "t [s]", "m", {series(t, "rel_y_m", "Y")}, {0.0}},
                  {"Vy relative to the deck", "t [s]", "m/s", {series(t, "rel_vy_mps", "Vy")}, {0.0}},
                  {"Z (down) relative to the spot", "t [s]", "m", {series(t, "rel_z_m", "Z")}, {}},
-                 {"Vz relative to the deck (down +; landing limit 1.5 m/s)", "t [s]", "m/s", {series(t, "rel_vz_mps", "Vz")}, {1.5}},
+                 {"Vz relative to the deck (down +; landing limit 1.5 m/s)",
+                  "t [s]",
+                  "m/s",
+                  {series(t, "rel_vz_mps", "Vz")},
+                  {1.5}},
                  td}));
-  keep(plot_png(dir + "/controls.png", "Controls (normalised) and AFCS",
-                {{"Longitudinal cyclic (fwd +)", "t [s]", "-", {series(t, "ctl_lon", "applied"), series(t, "pilot_lon", "pilot"), series(t, "sas_lon", "SAS series")}, {}},
-                 {"Lateral cyclic (right +)", "t [s]", "-", {series(t, "ctl_lat", "applied"), series(t, "pilot_lat", "pilot"), series(t, "sas_lat", "SAS series")}, {}},
-                 {"Collective (up +)", "t [s]", "-", {series(t, "ctl_col", "applied"), series(t, "pilot_col", "pilot")}, {}},
-                 {"Pedals (right +)", "t [s]", "-", {series(t, "ctl_ped", "applied"), series(t, "pilot_ped", "pilot"), series(t, "sas_ped", "SAS series")}, {}}}));
+  keep(plot_png(
+      dir + "/controls.png", "Controls (normalised) and AFCS",
+      {{"Longitudinal cyclic (fwd +)",
+        "t [s]",
+        "-",
+        {series(t, "ctl_lon", "applied"), series(t, "pilot_lon", "pilot"), series(t, "sas_lon", "SAS series")},
+        {}},
+       {"Lateral cyclic (right +)",
+        "t [s]",
+        "-",
+        {series(t, "ctl_lat", "applied"), series(t, "pilot_lat", "pilot"), series(t, "sas_lat", "SAS series")},
+        {}},
+       {"Collective (up +)", "t [s]", "-", {series(t, "ctl_col", "applied"), series(t, "pilot_col", "pilot")}, {}},
+       {"Pedals (right +)",
+        "t [s]",
+        "-",
+        {series(t, "ctl_ped", "applied"), series(t, "pilot_ped", "pilot"), series(t, "sas_ped", "SAS series")},
+        {}}}));
   keep(plot_png(dir + "/helicopter.png", "Helicopter attitude, rates and power",
                 {{"Attitude", "t [s]", "deg", {series(t, "roll_deg", "roll"), series(t, "pitch_deg", "pitch")}, {}},
-                 {"Body rates", "t [s]", "deg/s", {series(t, "p_degps", "p"), series(t, "q_degps", "q"), series(t, "r_degps", "r")}, {}},
+                 {"Body rates",
+                  "t [s]",
+                  "deg/s",
+                  {series(t, "p_degps", "p"), series(t, "q_degps", "q"), series(t, "r_degps", "r")},
+                  {}},
                  {"Airspeed", "t [s]", "kt", {series(t, "airspeed_kt", "airspeed")}, {}},
                  {"Total shaft power", "t [s]", "kW", {series(t, "power_kW", "power")}, {}}}));
   // Executive: wake-up latency and CPU time of each task.
@@ -248,12 +275,14 @@ nlohmann::json write_run_report(const std::string& dir, const LoadedSetup& setup
     mission["time_on_deck_s"] = m.time_on_deck_s;
   }
   if (m.taken_over) {
-    mission["takeover"] = {{"time_s", m.takeover_time_s},
-                           {"by", m.takeover_axis < 0 ? std::string("AFCS disengage button")
-                                                      : std::string(hal::axis_name(static_cast<hal::Axis>(m.takeover_axis))) + " moved"}};
+    mission["takeover"] = {
+        {"time_s", m.takeover_time_s},
+        {"by", m.takeover_axis < 0 ? std::string("AFCS disengage button")
+                                   : std::string(hal::axis_name(static_cast<hal::Axis>(m.takeover_axis))) + " moved"}};
   }
   nlohmann::json periods = nlohmann::json::array();
-  for (const auto& p : sim.quiescent_periods()) periods.push_back({{"start_s", p.start_s}, {"duration_s", p.duration_s}});
+  for (const auto& p : sim.quiescent_periods())
+    periods.push_back({{"start_s", p.start_s}, {"duration_s", p.duration_s}});
   // The aircraft at the end of the run (the last published step), full precision.
   tasks::SimState last;
   nlohmann::json final_state = nullptr;
@@ -285,9 +314,10 @@ nlohmann::json write_run_report(const std::string& dir, const LoadedSetup& setup
       nlohmann::json rate = nlohmann::json::object();
       for (std::size_t i = 0; i < 4; ++i) rate[kActuator[i]] = steps_s(last.actuator_rate_limited_steps[i]);
       saturation["actuators_rate_limited_s"] = rate;
-      saturation["control_system"] = {{"inceptor_delay_s", static_cast<double>(cs->inceptor_delay_ticks) * sim.setup().dt_s},
-                                      {"actuator_delay_s", static_cast<double>(cs->actuator_delay_ticks) * sim.setup().dt_s},
-                                      {"swashplate_phase_deg", cs->swashplate.phase_deg}};
+      saturation["control_system"] = {
+          {"inceptor_delay_s", static_cast<double>(cs->inceptor_delay_ticks) * sim.setup().dt_s},
+          {"actuator_delay_s", static_cast<double>(cs->actuator_delay_ticks) * sim.setup().dt_s},
+          {"swashplate_phase_deg", cs->swashplate.phase_deg}};
     } else {
       saturation["control_system"] = nullptr;
     }
@@ -344,7 +374,8 @@ nlohmann::json write_run_report(const std::string& dir, const LoadedSetup& setup
     std::uint64_t sent = 0, dropped = 0;
     for (std::size_t i = 0; link != nullptr && i < link->destination_count(); ++i) {
       sent += link->stats(i).datagrams_sent.load();
-      dropped += link->stats(i).dropped_refused.load() + link->stats(i).dropped_would_block.load() + link->stats(i).errors.load();
+      dropped += link->stats(i).dropped_refused.load() + link->stats(i).dropped_would_block.load() +
+                 link->stats(i).errors.load();
     }
     // Stick-to-display: the dynamics step's read of the pilot/inceptor sample
     // to the visual datagram leaving the socket, against one dt.
@@ -371,7 +402,8 @@ nlohmann::json write_run_report(const std::string& dir, const LoadedSetup& setup
     if (extra.contains("inceptors")) {
       for (const auto& src : extra["inceptors"]["sources"]) names.push_back(src["name"].get<std::string>());
     }
-    const std::string err = make_plots(dir, HistoryFile::read(dir + "/history.csv"), m, ex) + write_latency_plots(dir, sim, ex, names);
+    const std::string err =
+        make_plots(dir, HistoryFile::read(dir + "/history.csv"), m, ex) + write_latency_plots(dir, sim, ex, names);
     if (!err.empty()) j["plot_errors"] = err;
   }
   j["report_dir"] = dir;
@@ -383,60 +415,67 @@ nlohmann::json write_run_report(const std::string& dir, const LoadedSetup& setup
 
 void print_run_summary(std::ostream& os, const nlohmann::json& s, const rt::Executive& ex) {
   const auto& m = s["mission"];
-  os << fmt::format("\nmission: {} ({}) at t = {:.1f} s\n", m["result"].get<std::string>(), m["reason"].get<std::string>(),
-                    m["time_s"].get<double>());
+  os << fmt::format("\nmission: {} ({}) at t = {:.1f} s\n", m["result"].get<std::string>(),
+                    m["reason"].get<std::string>(), m["time_s"].get<double>());
   if (m.contains("takeover")) {
-    os << fmt::format("  a human took over from the automatic pilot at {:.1f} s ({})\n", m["takeover"]["time_s"].get<double>(),
-                      m["takeover"]["by"].get<std::string>());
+    os << fmt::format("  a human took over from the automatic pilot at {:.1f} s ({})\n",
+                      m["takeover"]["time_s"].get<double>(), m["takeover"]["by"].get<std::string>());
   }
   if (m.contains("touchdown")) {
     const auto& td = m["touchdown"];
-    os << fmt::format("  touchdown at {:.1f} s: {:.2f} m from the spot, sink {:.2f} m/s, horizontal {:.2f} m/s, "
-                      "deck roll {:.2f} deg, pitch {:.2f} deg, stayed on deck: {}\n",
-                      td["time_s"].get<double>(), td["position_error_m"].get<double>(), td["vertical_speed_mps"].get<double>(),
-                      td["horizontal_speed_mps"].get<double>(), td["deck_roll_deg"].get<double>(),
-                      td["deck_pitch_deg"].get<double>(), td["stayed_on_deck"].get<bool>() ? "yes" : "no");
+    os << fmt::format(
+        "  touchdown at {:.1f} s: {:.2f} m from the spot, sink {:.2f} m/s, horizontal {:.2f} m/s, "
+        "deck roll {:.2f} deg, pitch {:.2f} deg, stayed on deck: {}\n",
+        td["time_s"].get<double>(), td["position_error_m"].get<double>(), td["vertical_speed_mps"].get<double>(),
+        td["horizontal_speed_mps"].get<double>(), td["deck_roll_deg"].get<double>(), td["deck_pitch_deg"].get<double>(),
+        td["stayed_on_deck"].get<bool>() ? "yes" : "no");
   }
   os << "\n" << rt::format_table(ex);
   if (s.contains("latency")) {
     const auto& l = s["latency"];
-    os << fmt::format("\nstick-to-display inside hsim: p50 {:.0f} us, p99 {:.0f} us, max {:.0f} us, budget {:.0f} us, {} of {} "
-                      "frames over it\n",
-                      l["stick_to_display_us_p50"].get<double>(), l["stick_to_display_us_p99"].get<double>(),
-                      l["stick_to_display_us_max"].get<double>(), l["budget_us"].get<double>(),
-                      l["budget_violations"].get<std::uint64_t>(), l["frames"].get<std::uint64_t>());
+    os << fmt::format(
+        "\nstick-to-display inside hsim: p50 {:.0f} us, p99 {:.0f} us, max {:.0f} us, budget {:.0f} us, {} of {} "
+        "frames over it\n",
+        l["stick_to_display_us_p50"].get<double>(), l["stick_to_display_us_p99"].get<double>(),
+        l["stick_to_display_us_max"].get<double>(), l["budget_us"].get<double>(),
+        l["budget_violations"].get<std::uint64_t>(), l["frames"].get<std::uint64_t>());
   }
   if (s.contains("inceptors")) {
     for (const auto& src : s["inceptors"]["sources"]) {
       if (!src.contains("input_age") || src["input_age"]["steps"].get<std::uint64_t>() == 0) continue;
       const auto& a = src["input_age"];
-      const auto q = [](const nlohmann::json& v) { return v.is_null() ? std::string(">200000") : fmt::format("{:.0f}", v.get<double>()); };
-      os << fmt::format("input age at the dynamics task, {}: p50 {} us, p99 {} us, max {:.0f} us\n", src["name"].get<std::string>(),
-                        q(a["p50_us"]), q(a["p99_us"]), a["max_us"].get<double>());
+      const auto q = [](const nlohmann::json& v) {
+        return v.is_null() ? std::string(">200000") : fmt::format("{:.0f}", v.get<double>());
+      };
+      os << fmt::format("input age at the dynamics task, {}: p50 {} us, p99 {} us, max {:.0f} us\n",
+                        src["name"].get<std::string>(), q(a["p50_us"]), q(a["p99_us"]), a["max_us"].get<double>());
     }
     os << fmt::format("inceptor events: {}\n", s["inceptors"]["events"].size());
   }
-  os << fmt::format("\nrecorder: {} rows, {} dropped\nreport: {}/ (summary.json, {}history.csv, ship.png, approach.png, "
-                    "controls.png, helicopter.png, executive.png, latency.png, tasks.png, index.html)\n",
-                    s["recorder"]["rows"].get<std::uint64_t>(), s["recorder"]["dropped"].get<std::uint64_t>(),
-                    s["report_dir"].get<std::string>(), s.contains("events") ? "events.jsonl, " : "");
+  os << fmt::format(
+      "\nrecorder: {} rows, {} dropped\nreport: {}/ (summary.json, {}history.csv, ship.png, approach.png, "
+      "controls.png, helicopter.png, executive.png, latency.png, tasks.png, index.html)\n",
+      s["recorder"]["rows"].get<std::uint64_t>(), s["recorder"]["dropped"].get<std::uint64_t>(),
+      s["report_dir"].get<std::string>(), s.contains("events") ? "events.jsonl, " : "");
   if (s.contains("plot_errors")) os << "plot errors: " << s["plot_errors"].get<std::string>() << "\n";
   if (s.contains("motion")) {
     const auto& mo = s["motion"];
-    os << fmt::format("motion platform: {} (last park: {}), {} frames sent, {} send errors, {} watchdog parks, {:.1f} s engaged, "
-                      "{} datagrams rejected, {} status datagrams, {} silent-platform faults\n",
-                      mo["state"].get<std::string>(), mo["park_reason"].get<std::string>(), mo["frames_sent"].get<std::uint64_t>(),
-                      mo["send_errors"].get<std::uint64_t>(), mo["watchdog_parks"].get<std::uint64_t>(),
-                      mo["engaged_s"].get<double>(), mo["rejected_datagrams"].get<std::uint64_t>(),
-                      mo["platform"]["statuses"].get<std::uint64_t>(), mo["platform"]["silent_faults"].get<std::uint64_t>());
+    os << fmt::format(
+        "motion platform: {} (last park: {}), {} frames sent, {} send errors, {} watchdog parks, {:.1f} s engaged, "
+        "{} datagrams rejected, {} status datagrams, {} silent-platform faults\n",
+        mo["state"].get<std::string>(), mo["park_reason"].get<std::string>(), mo["frames_sent"].get<std::uint64_t>(),
+        mo["send_errors"].get<std::uint64_t>(), mo["watchdog_parks"].get<std::uint64_t>(),
+        mo["engaged_s"].get<double>(), mo["rejected_datagrams"].get<std::uint64_t>(),
+        mo["platform"]["statuses"].get<std::uint64_t>(), mo["platform"]["silent_faults"].get<std::uint64_t>());
   }
   if (s.contains("loading")) {
     const auto& lo = s["loading"];
-    os << fmt::format("control loader: {} commands, {} reports ({} not flown: NaN), link {}, {} stale transitions, "
-                      "{} datagrams rejected\n",
-                      lo["commands_sent"].get<std::uint64_t>(), lo["reports"].get<std::uint64_t>(),
-                      lo["rejected_reports"].get<std::uint64_t>(), lo["link_fresh"].get<bool>() ? "fresh" : "lost",
-                      lo["stale_transitions"].get<std::uint64_t>(), lo["rejected_datagrams"].get<std::uint64_t>());
+    os << fmt::format(
+        "control loader: {} commands, {} reports ({} not flown: NaN), link {}, {} stale transitions, "
+        "{} datagrams rejected\n",
+        lo["commands_sent"].get<std::uint64_t>(), lo["reports"].get<std::uint64_t>(),
+        lo["rejected_reports"].get<std::uint64_t>(), lo["link_fresh"].get<bool>() ? "fresh" : "lost",
+        lo["stale_transitions"].get<std::uint64_t>(), lo["rejected_datagrams"].get<std::uint64_t>());
   }
 }
 

@@ -24,12 +24,12 @@
 namespace hsim::app {
 
 struct CampaignRequest {
-  std::string spec_path;                 // empty: the default study
-  std::optional<std::uint32_t> runs;     // runs per grid point (the default study has one point)
+  std::string spec_path;              // empty: the default study
+  std::optional<std::uint32_t> runs;  // runs per grid point (the default study has one point)
   std::optional<double> duration_s;
   std::optional<std::uint64_t> seed;
   std::string out_dir;
-  unsigned jobs = 0;                     // 0: the machine's CPUs
+  unsigned jobs = 0;  // 0: the machine's CPUs
   std::uint32_t shard = 0;
   std::uint32_t shards = 1;
   bool retry_failed = false;
@@ -72,7 +72,8 @@ nlohmann::json merge_campaign(const std::string& dir, bool plots);
 
 // `hsim campaign --emit-slurm DIR`: an sbatch array job (one shard per array
 // task) and a merge job that runs after it. Returns the submit script path.
-std::string emit_slurm(const Campaign& c, const CampaignRequest& req, std::uint32_t shards, const std::string& sbatch_options);
+std::string emit_slurm(const Campaign& c, const CampaignRequest& req, std::uint32_t shards,
+                       const std::string& sbatch_options);
 
 void print_campaign_summary(std::ostream& os, const nlohmann::json& summary);
 

@@ -52,13 +52,15 @@ void init_campaign_dir(const Campaign& c, const CampaignRequest& req) {
     if (j.value("fingerprint", "") != c.fingerprint) {
       const std::string changed = changed_inputs(j, c);
       if (!changed.empty() && j.value("name", "") == c.spec.name) {
-        throw std::runtime_error(fmt::format("{}: the files the scenario flies from changed since the campaign started ({}): "
-                                             "its rows would mix two setups; choose another --out, or remove it",
-                                             dir, changed));
+        throw std::runtime_error(
+            fmt::format("{}: the files the scenario flies from changed since the campaign started ({}): "
+                        "its rows would mix two setups; choose another --out, or remove it",
+                        dir, changed));
       }
-      throw std::runtime_error(fmt::format("{} holds another campaign ('{}', fingerprint {}; this one is '{}', {}): "
-                                           "choose another --out, or remove it",
-                                           dir, j.value("name", "?"), j.value("fingerprint", "?"), c.spec.name, c.fingerprint));
+      throw std::runtime_error(
+          fmt::format("{} holds another campaign ('{}', fingerprint {}; this one is '{}', {}): "
+                      "choose another --out, or remove it",
+                      dir, j.value("name", "?"), j.value("fingerprint", "?"), c.spec.name, c.fingerprint));
     }
     return;
   }

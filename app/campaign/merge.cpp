@@ -25,8 +25,8 @@ namespace {
 // is a function of the spec and the seed, and is compared for determinism).
 // On the virtual clock the tasks' response times are still real CPU time, so
 // deadline misses and recorder drops belong to the machine too.
-const std::vector<std::string> kMeasuredColumns{"deadline_misses", "recorder_dropped", "cpu_s", "cpu_per_sim_s", "process_cpu_s",
-                                                "wall_s"};
+const std::vector<std::string> kMeasuredColumns{"deadline_misses", "recorder_dropped", "cpu_s",
+                                                "cpu_per_sim_s",   "process_cpu_s",    "wall_s"};
 
 std::string csv_cell(const ojson& v) {
   if (v.is_null()) return "";
@@ -58,7 +58,8 @@ std::string cpu_figure(const std::string& path, const std::vector<double>& cpu, 
   if (cpu.empty()) return "no finished runs";
   const double lo = *std::min_element(cpu.begin(), cpu.end());
   const double hi = *std::max_element(cpu.begin(), cpu.end());
-  const std::size_t nbins = std::clamp<std::size_t>(static_cast<std::size_t>(std::ceil(std::sqrt(static_cast<double>(cpu.size())))), 5, 40);
+  const std::size_t nbins =
+      std::clamp<std::size_t>(static_cast<std::size_t>(std::ceil(std::sqrt(static_cast<double>(cpu.size())))), 5, 40);
   const double width = hi > lo ? (hi - lo) / static_cast<double>(nbins) : std::max(1e-6, 0.01 * lo);
   std::vector<double> count(nbins, 0.0);
   for (double v : cpu) count[std::min(nbins - 1, static_cast<std::size_t>((v - lo) / width))] += 1.0;
@@ -71,7 +72,8 @@ std::string cpu_figure(const std::string& path, const std::vector<double>& cpu, 
   if (sd > 0) {
     for (int i = 0; i <= 200; ++i) {
       const double v = lo - 2 * width + (hi - lo + 4 * width) * i / 200.0;
-      const double pdf = std::exp(-0.5 * ((v - mean) / sd) * ((v - mean) / sd)) / (sd * std::sqrt(2 * std::numbers::pi));
+      const double pdf =
+          std::exp(-0.5 * ((v - mean) / sd) * ((v - mean) / sd)) / (sd * std::sqrt(2 * std::numbers::pi));
       fit.x.push_back(v * 1e3);
       fit.y.push_back(pdf * static_cast<double>(cpu.size()) * width);
     }
@@ -79,12 +81,16 @@ std::string cpu_figure(const std::string& path, const std::vector<double>& cpu, 
   const double top = *std::max_element(count.begin(), count.end());
   Series pmark{fmt::format("97.5th percentile {:.1f} ms", p975 * 1e3), {p975 * 1e3}, {top}, "impulses lw 3 dt 2"};
   Series mmark{"mean", {mean * 1e3}, {top}, "impulses lw 3"};
-  std::vector<Panel> panels{{fmt::format("CPU time per run ({} runs), user + system", cpu.size()), "CPU time per run [ms]", "runs",
-                             {hist, fit, mmark, pmark}, {}}};
+  std::vector<Panel> panels{{fmt::format("CPU time per run ({} runs), user + system", cpu.size()),
+                             "CPU time per run [ms]",
+                             "runs",
+                             {hist, fit, mmark, pmark},
+                             {}}};
   if (!x.empty()) {
     Series sc{"runs", x, {}, "points pt 7 ps 0.8"};
     for (double v : cpu) sc.y.push_back(v * 1e3);
-    panels.push_back({fmt::format("CPU time against {}", literal(xname)), literal(xname), "CPU time per run [ms]", {sc}, {}});
+    panels.push_back(
+        {fmt::format("CPU time against {}", literal(xname)), literal(xname), "CPU time per run [ms]", {sc}, {}});
   }
   return plot_png(path, "Campaign: CPU time of the simulator's runs on the virtual clock", panels, 1000, 360);
 }
@@ -118,7 +124,8 @@ std::string map_figure(const std::string& path, const std::vector<ojson>& rows, 
 
 nlohmann::json merge_campaign(const std::string& dir, bool plots) {
   const std::string meta_path = dir + "/campaign.json";
-  if (!fs::exists(meta_path)) throw std::runtime_error(fmt::format("{}: not a campaign directory (no campaign.json)", dir));
+  if (!fs::exists(meta_path))
+    throw std::runtime_error(fmt::format("{}: not a campaign directory (no campaign.json)", dir));
   const nlohmann::json meta = nlohmann::json::parse(read_text(meta_path));
   CampaignRequest req;
   req.spec_path = dir + "/" + meta.value("spec_file", "spec.toml");
@@ -128,9 +135,9 @@ nlohmann::json merge_campaign(const std::string& dir, bool plots) {
   const Campaign c = prepare_campaign(req);
   if (c.fingerprint != meta.value("fingerprint", "")) {
     const std::string changed = changed_inputs(meta, c);
-    throw std::runtime_error(fmt::format("{}: the spec, the scenario or a file it flies from changed since the campaign started ({})",
-                                         dir, changed.empty() ? fmt::format("fingerprint {} -> {}", meta.value("fingerprint", ""), c.fingerprint)
-                                                              : changed));
+    throw std::runtime_error(fmt::format(
+        "{}: the spec, the scenario or a file it flies from changed since the campaign started ({})", dir,
+        changed.empty() ? fmt::format("fingerprint {} -> {}", meta.value("fingerprint", ""), c.fingerprint) : changed));
   }
   std::vector<ojson> rows;
   std::size_t missing = 0;
@@ -219,15 +226,18 @@ nlohmann::json merge_campaign(const std::string& dir, bool plots) {
   ojson figures = ojson::array();
   if (plots) {
     std::string errors;
-    if (const std::string e = cpu_figure(dir + "/cpu_time.png", cpu, xs.size() == cpu.size() ? xs : std::vector<double>{}, xname, m, sd, p975);
+    if (const std::string e = cpu_figure(dir + "/cpu_time.png", cpu,
+                                         xs.size() == cpu.size() ? xs : std::vector<double>{}, xname, m, sd, p975);
         e.empty()) {
       figures.push_back("cpu_time.png");
     } else {
       errors += fmt::format("cpu_time.png: {}; ", e);
     }
     if (!c.spec.map_angle_key.empty()) {
-      if (const std::string e = map_figure(dir + "/success_map.png", rows, c.spec); e.empty()) figures.push_back("success_map.png");
-      else errors += fmt::format("success_map.png: {}; ", e);
+      if (const std::string e = map_figure(dir + "/success_map.png", rows, c.spec); e.empty())
+        figures.push_back("success_map.png");
+      else
+        errors += fmt::format("success_map.png: {}; ", e);
     }
     if (!errors.empty()) s["plot_errors"] = errors;
   }
@@ -237,21 +247,25 @@ nlohmann::json merge_campaign(const std::string& dir, bool plots) {
   return nlohmann::json::parse(s.dump());
 }
 
-
 void print_campaign_summary(std::ostream& os, const nlohmann::json& s) {
   os << fmt::format("\ncampaign {}: {} of {} runs finished ({} failed, {} missing), {:.1f} s simulated per run\n",
-                    s["campaign"].get<std::string>(), s["runs"].get<std::size_t>(), s["planned_runs"].get<std::size_t>(),
-                    s["failed"].get<std::size_t>(), s["missing"].get<std::size_t>(), s["sim_s_per_run"].get<double>());
+                    s["campaign"].get<std::string>(), s["runs"].get<std::size_t>(),
+                    s["planned_runs"].get<std::size_t>(), s["failed"].get<std::size_t>(),
+                    s["missing"].get<std::size_t>(), s["sim_s_per_run"].get<double>());
   const double per = s["cpu_per_sim_s_mean"].get<double>();
-  os << fmt::format("  CPU per run: mean {:.3f} s, std {:.3f} s, 97.5% {:.3f} s, max {:.3f} s "
-                    "(reference paper, 30 s runs: mean 18.16 s, 97.5% 18.7 s)\n",
-                    s["cpu_s_mean"].get<double>(), s["cpu_s_std"].get<double>(), s["cpu_s_p97_5"].get<double>(),
-                    s["cpu_s_max"].get<double>());
-  if (per > 0) os << fmt::format("  CPU per simulated second: {:.4f} ({:.0f}x faster than real time on one CPU)\n", per, 1.0 / per);
+  os << fmt::format(
+      "  CPU per run: mean {:.3f} s, std {:.3f} s, 97.5% {:.3f} s, max {:.3f} s "
+      "(reference paper, 30 s runs: mean 18.16 s, 97.5% 18.7 s)\n",
+      s["cpu_s_mean"].get<double>(), s["cpu_s_std"].get<double>(), s["cpu_s_p97_5"].get<double>(),
+      s["cpu_s_max"].get<double>());
+  if (per > 0)
+    os << fmt::format("  CPU per simulated second: {:.4f} ({:.0f}x faster than real time on one CPU)\n", per,
+                      1.0 / per);
   os << fmt::format("  successes: {} ({:.0f}% of the finished runs)\n", s["successes"].get<std::size_t>(),
                     100.0 * s["success_rate"].get<double>());
   os << fmt::format("  rows: {}\n", s["rows_file"].get<std::string>());
-  for (const auto& f : s["figures"]) os << fmt::format("  figure: {}/{}\n", s["dir"].get<std::string>(), f.get<std::string>());
+  for (const auto& f : s["figures"])
+    os << fmt::format("  figure: {}/{}\n", s["dir"].get<std::string>(), f.get<std::string>());
   if (s.contains("plot_errors")) os << "  plot errors: " << s["plot_errors"].get<std::string>() << "\n";
 }
 

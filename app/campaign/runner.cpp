@@ -48,7 +48,8 @@ volatile std::sig_atomic_t g_stop = 0;
 void on_stop_signal(int) { g_stop = 1; }
 
 struct SignalScope {
-  struct sigaction old_int {}, old_term {};
+  struct sigaction old_int {
+  }, old_term{};
   SignalScope() {
     g_stop = 0;
     struct sigaction sa {};
@@ -74,9 +75,11 @@ class Progress {
     const double eta = done > 0 ? elapsed / static_cast<double>(done) * static_cast<double>(total_ - done) : 0.0;
     constexpr int kWidth = 30;
     const int filled = static_cast<int>(kWidth * static_cast<double>(done) / static_cast<double>(total_));
-    const std::string bar = std::string(static_cast<std::size_t>(filled), '#') + std::string(static_cast<std::size_t>(kWidth - filled), '.');
-    const std::string text = fmt::format("  [{}] {}/{} runs, {} failed, {} running, {} elapsed, ETA {}", bar, done, total_,
-                                         failed, running, clock_text(elapsed), done > 0 ? clock_text(eta) : "-");
+    const std::string bar = std::string(static_cast<std::size_t>(filled), '#') +
+                            std::string(static_cast<std::size_t>(kWidth - filled), '.');
+    const std::string text =
+        fmt::format("  [{}] {}/{} runs, {} failed, {} running, {} elapsed, ETA {}", bar, done, total_, failed, running,
+                    clock_text(elapsed), done > 0 ? clock_text(eta) : "-");
     if (tty_) {
       std::fprintf(stderr, "\r%s   ", text.c_str());
       if (done == total_) std::fprintf(stderr, "\n");
@@ -92,7 +95,8 @@ class Progress {
  private:
   static std::string clock_text(double s) {
     const auto t = static_cast<long long>(std::llround(s));
-    return t >= 3600 ? fmt::format("{}:{:02d}:{:02d}", t / 3600, (t / 60) % 60, t % 60) : fmt::format("{}:{:02d}", t / 60, t % 60);
+    return t >= 3600 ? fmt::format("{}:{:02d}:{:02d}", t / 3600, (t / 60) % 60, t % 60)
+                     : fmt::format("{}:{:02d}", t / 60, t % 60);
   }
   std::size_t total_;
   bool enabled_;
@@ -132,7 +136,8 @@ ojson make_row(const Campaign& c, const config::CampaignRun& r, const std::strin
       error = fmt::format("unreadable summary.json: {}", e.what());
     }
     // The summary written while a run goes on ("finished": false) is not a result.
-    if (error.empty() && !summary.value("/run/finished"_json_pointer, false)) error = "the run did not finish (summary.json)";
+    if (error.empty() && !summary.value("/run/finished"_json_pointer, false))
+      error = "the run did not finish (summary.json)";
   }
   interrupted = error.empty() && summary.value("interrupted", false);
   row["status"] = error.empty() ? "ok" : "failed";
@@ -146,15 +151,15 @@ ojson make_row(const Campaign& c, const config::CampaignRun& r, const std::strin
   row["mission_time_s"] = num("mission.time_s");
   row["sim_s"] = num("cpu.sim_s");
   row["trim_converged"] = num("trim.converged");
-  for (const char* k : {"position_error_m", "vertical_speed_mps", "horizontal_speed_mps", "deck_roll_deg", "deck_pitch_deg",
-                        "peak_leg_load_N", "bounces", "stayed_on_deck"}) {
+  for (const char* k : {"position_error_m", "vertical_speed_mps", "horizontal_speed_mps", "deck_roll_deg",
+                        "deck_pitch_deg", "peak_leg_load_N", "bounces", "stayed_on_deck"}) {
     row[k] = num(fmt::format("mission.touchdown.{}", k).c_str());
   }
   for (const auto& m : spec.metrics) row[m.name] = num(m.path.c_str());
   // Success: the result is one of the accepted ones and every limit holds.
   bool success = error.empty() && row["result"].is_string() &&
-                 std::find(spec.success_results.begin(), spec.success_results.end(), row["result"].get<std::string>()) !=
-                     spec.success_results.end();
+                 std::find(spec.success_results.begin(), spec.success_results.end(),
+                           row["result"].get<std::string>()) != spec.success_results.end();
   for (const auto& lim : spec.success_limits) {
     if (!success) break;
     const ojson& v = row.contains(lim.column) ? row[lim.column] : ojson(nullptr);

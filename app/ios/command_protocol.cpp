@@ -76,7 +76,8 @@ std::string parse_ios_command(const nlohmann::json& body, int engine_count, IosR
   } else if (c == "sea") {
     cmd::Sea sea;
     if (body.contains("sea_state")) {
-      if (body.contains("hs_m") || body.contains("tp_s")) return "give either 'sea_state' or 'hs_m' and 'tp_s', not both";
+      if (body.contains("hs_m") || body.contains("tp_s"))
+        return "give either 'sea_state' or 'hs_m' and 'tp_s', not both";
       const double n = number_field(body, "sea_state", 2.0, 8.0, "(Bales 1983, North Atlantic)", err);
       ship::SeaParams sp;
       if (err.empty() && (n != std::floor(n) || !ship::SeaParams::from_sea_state(static_cast<int>(n), sp))) {
@@ -104,8 +105,9 @@ std::string parse_ios_command(const nlohmann::json& body, int engine_count, IosR
       if (bool_field(body, m.name, m.bit == tasks::kAfcsSas, err)) bits |= m.bit;  // SAS on unless said, holds off
     }
     for (const auto& [key, v] : body.items()) {
-      const bool known = key == "command" || std::any_of(tasks::kAfcsModeNames.begin(), tasks::kAfcsModeNames.end(),
-                                                         [&key](const tasks::AfcsModeName& m) { return key == m.name; });
+      const bool known =
+          key == "command" || std::any_of(tasks::kAfcsModeNames.begin(), tasks::kAfcsModeNames.end(),
+                                          [&key](const tasks::AfcsModeName& m) { return key == m.name; });
       if (err.empty() && !known) {
         err = fmt::format("unknown AFCS mode '{}' (sas, attitude, altitude, radar_altitude, heading, airspeed)", key);
       }
@@ -138,7 +140,8 @@ std::string parse_ios_command(const nlohmann::json& body, int engine_count, IosR
     }
     k.what = fl;
   } else {
-    return fmt::format("unknown command '{}' (freeze, run, wind, reset, reposition, ship, sea, autopilot, afcs, failure)", c);
+    return fmt::format(
+        "unknown command '{}' (freeze, run, wind, reset, reposition, ship, sea, autopilot, afcs, failure)", c);
   }
   return err;
 }
@@ -184,7 +187,8 @@ nlohmann::json command_fields(const tasks::IosCommand& c, const tasks::Restart* 
       f["failure"] = tasks::to_string(fl.which);
       f["active"] = fl.active;
       if (fl.which == tasks::Failure::kEngine) f["engine"] = fl.index;
-      if (fl.which == tasks::Failure::kInceptor) f["axis"] = std::string(hal::axis_name(static_cast<hal::Axis>(fl.index)));
+      if (fl.which == tasks::Failure::kInceptor)
+        f["axis"] = std::string(hal::axis_name(static_cast<hal::Axis>(fl.index)));
     }
   };
   std::visit(Fields{f, restart}, c.what);

@@ -41,15 +41,17 @@ nlohmann::json InstructorService::scenario() const {
           {"approach", s.scenario.approach},
           {"sea_state", s.scenario.sea_state},
           {"waves_toward_deg", s.sea.toward_deg},
-          {"ship", {{"name", s.ship.name},
-                    {"length_m", s.ship.hull.main.length_pp_m},
-                    {"beam_m", s.ship.hull.main.beam_m},
-                    {"spot_x_m", deck.spot_ship_m.x()},
-                    {"spot_y_m", deck.spot_ship_m.y()},
-                    {"deck_aft_m", deck.spot_ship_m.x() + deck.x_aft_m},
-                    {"deck_fwd_m", deck.spot_ship_m.x() + deck.x_fwd_m},
-                    {"deck_half_width_m", deck.half_width_m}}},
-          {"start", {{"x_m", s.scenario.start_x_m}, {"y_m", s.scenario.start_y_m}, {"height_m", s.scenario.start_height_m}}},
+          {"ship",
+           {{"name", s.ship.name},
+            {"length_m", s.ship.hull.main.length_pp_m},
+            {"beam_m", s.ship.hull.main.beam_m},
+            {"spot_x_m", deck.spot_ship_m.x()},
+            {"spot_y_m", deck.spot_ship_m.y()},
+            {"deck_aft_m", deck.spot_ship_m.x() + deck.x_aft_m},
+            {"deck_fwd_m", deck.spot_ship_m.x() + deck.x_fwd_m},
+            {"deck_half_width_m", deck.half_width_m}}},
+          {"start",
+           {{"x_m", s.scenario.start_x_m}, {"y_m", s.scenario.start_y_m}, {"height_m", s.scenario.start_height_m}}},
           {"dt_s", s.dt_s},
           {"token_required", token_required_}};
 }
@@ -115,8 +117,10 @@ nlohmann::json InstructorService::status() const {
     return o;
   };
   j["sea"] = sea(st.sea);
-  if (st.sea_change_progress >= 0.0) j["sea"]["changing"] = {{"progress", st.sea_change_progress}, {"to", sea(st.sea_incoming)}};
-  j["wind"] = {{"from_deg", wind_from}, {"speed_kt", wind_kt}, {"over_deck_kt", wod_kt}, {"over_deck_from_bow_deg", wod_rel}};
+  if (st.sea_change_progress >= 0.0)
+    j["sea"]["changing"] = {{"progress", st.sea_change_progress}, {"to", sea(st.sea_incoming)}};
+  j["wind"] = {
+      {"from_deg", wind_from}, {"speed_kt", wind_kt}, {"over_deck_kt", wod_kt}, {"over_deck_from_bow_deg", wod_rel}};
   j["mission"] = {{"phase", pilot::to_string(static_cast<pilot::Phase>(st.pilot_phase))},
                   {"result", mission::to_string(m.result)},
                   {"finished", m.finished},
@@ -132,8 +136,9 @@ nlohmann::json InstructorService::status() const {
   if (const auto* lat = sim_.visual_latency(); lat != nullptr) {
     tasks::VisualLatencyReport r;
     if (lat->read(r) != 0) {
-      j["latency"] = {{"frames", r.frames}, {"over_budget", r.over_budget}, {"budget_us", r.budget_us}, {"last_us", r.last_us},
-                      {"p50_us", r.p50_us}, {"p99_us", r.p99_us}, {"max_us", r.max_us}};
+      j["latency"] = {{"frames", r.frames},   {"over_budget", r.over_budget}, {"budget_us", r.budget_us},
+                      {"last_us", r.last_us}, {"p50_us", r.p50_us},           {"p99_us", r.p99_us},
+                      {"max_us", r.max_us}};
     }
   }
   nlohmann::json failed_engines = nlohmann::json::array();
@@ -142,14 +147,16 @@ nlohmann::json InstructorService::status() const {
   }
   nlohmann::json held = nlohmann::json::array();
   for (std::size_t a = 0; a < hal::kAxisCount; ++a) {
-    if (((st.failures.inceptor_axes >> a) & 1U) != 0) held.push_back(std::string(hal::axis_name(static_cast<hal::Axis>(a))));
+    if (((st.failures.inceptor_axes >> a) & 1U) != 0)
+      held.push_back(std::string(hal::axis_name(static_cast<hal::Axis>(a))));
   }
   j["failures"] = {{"engines", failed_engines},
                    {"sas", st.failures.sas},
                    {"tail_rotor_drive", st.failures.tail_rotor_drive},
                    {"inceptor_axes", held}};
   const afcs::ModeRequest& scen = sim_.setup().afcs_modes;
-  const afcs::ModeRequest m2 = (st.afcs_modes & tasks::kAfcsSetByIos) != 0 ? tasks::AfcsTask::modes_of(st.afcs_modes) : scen;
+  const afcs::ModeRequest m2 =
+      (st.afcs_modes & tasks::kAfcsSetByIos) != 0 ? tasks::AfcsTask::modes_of(st.afcs_modes) : scen;
   nlohmann::json afcs_j = {{"set_by_ios", (st.afcs_modes & tasks::kAfcsSetByIos) != 0}};
   for (const tasks::AfcsModeName& mn : tasks::kAfcsModeNames) afcs_j[mn.name] = m2.*mn.mode;
   j["afcs"] = afcs_j;
@@ -160,7 +167,8 @@ nlohmann::json InstructorService::status() const {
     nlohmann::json axes = nlohmann::json::object();
     if (in->read(is) != 0) {
       for (std::size_t a = 0; a < hal::kAxisCount; ++a) {
-        axes[std::string(hal::axis_name(static_cast<hal::Axis>(a)))] = std::string(hal::channel_state_name(is.axes[a].state));
+        axes[std::string(hal::axis_name(static_cast<hal::Axis>(a)))] =
+            std::string(hal::channel_state_name(is.axes[a].state));
       }
     }
     j["inceptors"] = axes;
@@ -234,7 +242,9 @@ InstructorService::Reply InstructorService::submit(const std::string& request_bo
     const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
     while (std::chrono::steady_clock::now() < until && !ex_.stopping()) {
       const std::uint64_t k = ex_.ticks_done();
-      if (k > tasks::SimClock::kLead && sim_.instructor().clock.at(k - tasks::SimClock::kLead).restarts >= restarts_sent_) break;
+      if (k > tasks::SimClock::kLead &&
+          sim_.instructor().clock.at(k - tasks::SimClock::kLead).restarts >= restarts_sent_)
+        break;
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
   }

@@ -32,7 +32,8 @@ IosOptions parse_ios_address(const std::string& spec) {
   if (const std::size_t colon = spec.rfind(':'); colon != std::string::npos) {
     o.host = spec.substr(0, colon);
     port = spec.substr(colon + 1);
-    if (o.host.size() >= 2 && o.host.front() == '[' && o.host.back() == ']') o.host = o.host.substr(1, o.host.size() - 2);
+    if (o.host.size() >= 2 && o.host.front() == '[' && o.host.back() == ']')
+      o.host = o.host.substr(1, o.host.size() - 2);
     in_addr a{};
     in6_addr a6{};
     if (o.host.empty() || (o.host != "localhost" && inet_pton(AF_INET, o.host.c_str(), &a) != 1 &&
@@ -73,11 +74,15 @@ struct IosServer::Impl {
     server.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
       if (authorised(req)) return httplib::Server::HandlerResponse::Unhandled;
       res.status = 401;
-      res.set_content(nlohmann::json{{"ok", false}, {"error", "a valid token is required (?token= or Authorization: Bearer)"}}.dump(),
-                      "application/json");
+      res.set_content(
+          nlohmann::json{{"ok", false}, {"error", "a valid token is required (?token= or Authorization: Bearer)"}}
+              .dump(),
+          "application/json");
       return httplib::Server::HandlerResponse::Handled;
     });
-    server.Get("/", [](const httplib::Request&, httplib::Response& res) { res.set_content(kIosPage, "text/html; charset=utf-8"); });
+    server.Get("/", [](const httplib::Request&, httplib::Response& res) {
+      res.set_content(kIosPage, "text/html; charset=utf-8");
+    });
     server.Get("/api/scenario", [this](const httplib::Request&, httplib::Response& res) {
       res.set_content(service.scenario().dump(), "application/json");
     });
@@ -116,8 +121,8 @@ IosServer::IosServer(const IosOptions& o, tasks::Simulation& sim, const rt::Exec
     : impl_(std::make_unique<Impl>(o, sim, ex, events)) {
   if (!is_loopback(o.host) && o.token.empty()) {
     throw std::runtime_error(fmt::format(
-        "--ios {}:{}: serving beyond this machine needs a token (--ios-token, or token in the rig file's [ios])", o.host,
-        o.port));
+        "--ios {}:{}: serving beyond this machine needs a token (--ios-token, or token in the rig file's [ios])",
+        o.host, o.port));
   }
   impl_->routes();
   Impl& m = *impl_;
@@ -135,8 +140,10 @@ IosServer::~IosServer() {
 int IosServer::port() const noexcept { return impl_->port; }
 
 std::string IosServer::url() const {
-  const std::string host = impl_->opt.host.find(':') != std::string::npos ? "[" + impl_->opt.host + "]" : impl_->opt.host;
-  return fmt::format("http://{}:{}/{}", host, impl_->port, impl_->opt.token.empty() ? "" : "?token=" + impl_->opt.token);
+  const std::string host =
+      impl_->opt.host.find(':') != std::string::npos ? "[" + impl_->opt.host + "]" : impl_->opt.host;
+  return fmt::format("http://{}:{}/{}", host, impl_->port,
+                     impl_->opt.token.empty() ? "" : "?token=" + impl_->opt.token);
 }
 
 std::uint32_t IosServer::commands_queued() const noexcept { return impl_->service.queued(); }

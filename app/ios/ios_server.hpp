@@ -33,8 +33,8 @@ class RunEventLog;
 
 struct IosOptions {
   std::string host = "127.0.0.1";
-  int port = 0;        // 0: any free port
-  std::string token;   // required unless host is a loopback address
+  int port = 0;       // 0: any free port
+  std::string token;  // required unless host is a loopback address
 };
 
 // "[ADDR:]PORT" -> options (the token is set apart). Throws

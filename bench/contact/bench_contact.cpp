@@ -34,8 +34,8 @@ struct Scene {
     deck.spot_velocity_ned_mps = Vec3(6.0, 0.1, -0.8);
     deck.spot_acceleration_ned_mps2 = Vec3(0.0, 0.2, 0.5);
     body.q_world_body = deck.q_world_deck;
-    body.position_ned_m = deck.q_world_deck * Vec3(0.0, 0.0, -m.leg(1).position_body_m.z() +
-                                                               m.leg(1).static_deflection_m() + cg_offset_m);
+    body.position_ned_m = deck.q_world_deck *
+                          Vec3(0.0, 0.0, -m.leg(1).position_body_m.z() + m.leg(1).static_deflection_m() + cg_offset_m);
     body.velocity_ned_mps = deck.velocity_at(body.position_ned_m);
     body.omega_body_radps = Vec3(0.02, 0.0, 0.0);
   }

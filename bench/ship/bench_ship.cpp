@@ -58,8 +58,8 @@ void BM_WaveNode(benchmark::State& state) {
   ShipModel ship = make_ship(p);
   const std::uint64_t n0 = ship.nodes_evaluated();
   for (auto _ : state) ship.step(1e-3);
-  state.counters["us_per_node"] = benchmark::Counter(
-      static_cast<double>(ship.nodes_evaluated() - n0), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["us_per_node"] = benchmark::Counter(static_cast<double>(ship.nodes_evaluated() - n0),
+                                                     benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["us_per_node"] = benchmark::Counter(static_cast<double>(ship.nodes_evaluated() - n0),
                                                      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }

@@ -102,7 +102,10 @@ void BM_SendAllProtocols(benchmark::State& st) {
     benchmark::DoNotOptimize(link.send(f));
     if (++n % 64 == 0) {
       st.PauseTiming();
-      a.drain(); b.drain(); c.drain(); d.drain();
+      a.drain();
+      b.drain();
+      c.drain();
+      d.drain();
       st.ResumeTiming();
     }
   }

@@ -44,7 +44,8 @@ heli::Params read_aircraft(const Document& doc) {
   p.fuselage.drag_area_x_m2 = f.number("drag_area_x_m2", Range::non_negative());
   p.fuselage.drag_area_y_m2 = f.number("drag_area_y_m2", Range::non_negative());
   p.fuselage.drag_area_z_m2 = f.number("drag_area_z_m2", Range::non_negative());
-  p.fuselage.aero_reference_body_m = f.has("aero_reference_body_m") ? vec3(f, "aero_reference_body_m") : heli::Vec3::Zero();
+  p.fuselage.aero_reference_body_m =
+      f.has("aero_reference_body_m") ? vec3(f, "aero_reference_body_m") : heli::Vec3::Zero();
   p.fuselage.wake_download_factor = f.number_or("wake_download_factor", 0.0, Range::closed(0, 2));
 
   const Section m = root.section("main_rotor");
@@ -67,7 +68,8 @@ heli::Params read_aircraft(const Document& doc) {
   const double span = r.radius_m - r.hinge_offset_m;
   // Defaults: a uniform blade from the hinge to the tip.
   r.blade_first_moment_kgm = m.number_or("blade_first_moment_kgm", r.blade_mass_kg * span / 2.0, Range::positive());
-  r.blade_flap_inertia_kgm2 = m.number_or("blade_flap_inertia_kgm2", r.blade_mass_kg * span * span / 3.0, Range::positive());
+  r.blade_flap_inertia_kgm2 =
+      m.number_or("blade_flap_inertia_kgm2", r.blade_mass_kg * span * span / 3.0, Range::positive());
   r.flap_spring_Nmprad = m.number_or("flap_spring_Nmprad", 0.0, Range::non_negative());
   r.lag_spring_Nmprad = m.number_or("lag_spring_Nmprad", 0.0, Range::non_negative());
   r.lag_damper_Nmsprad = m.number("lag_damper_Nmsprad", Range::non_negative());

@@ -75,24 +75,28 @@ void read_angle_csv(const std::string& path, const airwake::TableData& t, std::s
       const auto [end, ec] = std::from_chars(f[c].data(), f[c].data() + f[c].size(), v[c]);
       if (f[c].empty() || ec != std::errc() || end != f[c].data() + f[c].size())
         throw ConfigError(path, ln, kColumns[c], fmt::format("not a number: '{}'", std::string(f[c])));
-      if (!std::isfinite(v[c])) throw ConfigError(path, ln, kColumns[c], fmt::format("not finite ({})", std::string(f[c])));
+      if (!std::isfinite(v[c]))
+        throw ConfigError(path, ln, kColumns[c], fmt::format("not finite ({})", std::string(f[c])));
     }
     const std::size_t i = row % nx, j = (row / nx) % ny, k = row / (nx * ny);
-    const double want[3] = {t.x.first + t.x.step * static_cast<double>(i), t.y.first + t.y.step * static_cast<double>(j),
+    const double want[3] = {t.x.first + t.x.step * static_cast<double>(i),
+                            t.y.first + t.y.step * static_cast<double>(j),
                             t.z.first + t.z.step * static_cast<double>(k)};
     for (int c = 0; c < 3; ++c) {
       if (std::abs(v[c] - want[c]) > 1e-3)
-        throw ConfigError(path, ln, kColumns[c],
-                          fmt::format("row {} must be the grid point ({:.3f}, {:.3f}, {:.3f}) (rows go x fastest, then y, "
-                                      "then z, over the [grid]); got ({}, {}, {})",
-                                      row + 1, want[0], want[1], want[2], v[0], v[1], v[2]));
+        throw ConfigError(
+            path, ln, kColumns[c],
+            fmt::format("row {} must be the grid point ({:.3f}, {:.3f}, {:.3f}) (rows go x fastest, then y, "
+                        "then z, over the [grid]); got ({}, {}, {})",
+                        row + 1, want[0], want[1], want[2], v[0], v[1], v[2]));
     }
     for (int c = 3; c < 6; ++c) {
       if (std::abs(v[c]) > 3.0)
-        throw ConfigError(path, ln, kColumns[c],
-                          fmt::format("{} is not a normalised velocity (|{}| over the wind over deck's speed is at most 3): "
-                                      "is the file in m/s?",
-                                      v[c], kColumns[c]));
+        throw ConfigError(
+            path, ln, kColumns[c],
+            fmt::format("{} is not a normalised velocity (|{}| over the wind over deck's speed is at most 3): "
+                        "is the file in m/s?",
+                        v[c], kColumns[c]));
     }
     if (v[6] < 0.0 || v[6] > 2.0)
       throw ConfigError(path, ln, "intensity", fmt::format("must be within 0..2 (sigma / U; got {})", v[6]));
@@ -131,7 +135,8 @@ AirwakeFile load_airwake(const std::string& path) {
     if (a > 0 && !(deg > t.angles_deg.back()))
       angles[a].fail("from_bow_deg", fmt::format("angles must increase ({} after {})", deg, t.angles_deg.back()));
     if (a == 0 && t.mirror && deg != 0.0)
-      angles[a].fail("from_bow_deg", "a mirrored table (airwake.mirror) starts at 0 deg: port winds are its mirror image");
+      angles[a].fail("from_bow_deg",
+                     "a mirrored table (airwake.mirror) starts at 0 deg: port winds are its mirror image");
     t.angles_deg.push_back(deg);
     files.push_back(relative_to_file(path, angles[a].string("file")));
   }
@@ -150,8 +155,8 @@ AirwakeFile load_airwake(const std::string& path) {
     if (b.nx * b.ny * b.nz > (std::size_t{1} << 24))
       tu->fail_here(fmt::format("{} x {} x {} points is more than 2^24", b.nx, b.ny, b.nz));
     if (b.spacing_m > b.length_scale_m / 2.0)
-      tu->fail("spacing_m", fmt::format("{} m does not resolve the length scale of {} m (at most half of it)", b.spacing_m,
-                                        b.length_scale_m));
+      tu->fail("spacing_m", fmt::format("{} m does not resolve the length scale of {} m (at most half of it)",
+                                        b.spacing_m, b.length_scale_m));
     f.turbulence = b;
   }
   doc.finish();

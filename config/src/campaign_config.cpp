@@ -42,7 +42,8 @@ std::vector<std::string> range_values(const Section& p) {
 }
 
 // The scenario must accept the override exactly as a run will pass it.
-void check_override(const Section& where, std::string_view key, const std::string& scenario, const std::string& assignment) {
+void check_override(const Section& where, std::string_view key, const std::string& scenario,
+                    const std::string& assignment) {
   try {
     (void)load_scenario(scenario, {assignment});
   } catch (const ConfigError& e) {
@@ -83,7 +84,8 @@ CampaignSpec load_campaign(const std::string& path) {
   s.seed = static_cast<std::uint64_t>(c.integer_or("seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
   s.set = c.strings("set", 0);
   for (std::size_t i = 0; i < s.set.size(); ++i) {
-    if (s.set[i].find('=') == std::string::npos) c.fail("set", fmt::format("element {} ('{}') is not section.key=value", i, s.set[i]));
+    if (s.set[i].find('=') == std::string::npos)
+      c.fail("set", fmt::format("element {} ('{}') is not section.key=value", i, s.set[i]));
     check_override(c, "set", s.scenario, s.set[i]);
   }
   s.visual = c.boolean_or("visual", false);
@@ -100,7 +102,8 @@ CampaignSpec load_campaign(const std::string& path) {
     const bool ranged = p.has("from") || p.has("to") || p.has("step");
     const bool drawn = p.has("min") || p.has("max");
     if (static_cast<int>(listed) + static_cast<int>(ranged) + static_cast<int>(drawn) != 1) {
-      p.fail_here(fmt::format("parameter '{}' needs exactly one of: values = [...]; from/to/step; min/max (random)", cp.key));
+      p.fail_here(
+          fmt::format("parameter '{}' needs exactly one of: values = [...]; from/to/step; min/max (random)", cp.key));
     }
     if (listed) cp.values = p.values_as_text("values", 1);
     if (ranged) cp.values = range_values(p);
@@ -154,7 +157,8 @@ std::string default_campaign_path() { return config_dir() + "/campaigns/cpu-time
 
 double campaign_uniform(std::uint64_t seed, std::uint64_t run, std::uint64_t param) noexcept {
   // SplitMix64 over a combination of the three; 53 high bits to [0, 1).
-  std::uint64_t z = seed * 0x9E3779B97F4A7C15ULL + run * 0xBF58476D1CE4E5B9ULL + param * 0x94D049BB133111EBULL + 0x632BE59BD9B4E019ULL;
+  std::uint64_t z = seed * 0x9E3779B97F4A7C15ULL + run * 0xBF58476D1CE4E5B9ULL + param * 0x94D049BB133111EBULL +
+                    0x632BE59BD9B4E019ULL;
   for (int i = 0; i < 2; ++i) {
     z += 0x9E3779B97F4A7C15ULL;
     z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;

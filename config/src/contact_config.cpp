@@ -13,8 +13,8 @@ namespace hsim::config {
 std::vector<contact::LegParams> read_landing_gear(const Section& aircraft_root) {
   const std::vector<Section> tables = aircraft_root.array_of_tables("landing_gear", 1);
   if (tables.size() > contact::kMaxLegs) {
-    aircraft_root.fail("landing_gear", fmt::format("at most {} legs are supported (got {})", contact::kMaxLegs,
-                                                   tables.size()));
+    aircraft_root.fail("landing_gear",
+                       fmt::format("at most {} legs are supported (got {})", contact::kMaxLegs, tables.size()));
   }
   std::vector<contact::LegParams> legs;
   std::set<std::string> names;
@@ -28,7 +28,8 @@ std::vector<contact::LegParams> read_landing_gear(const Section& aircraft_root) 
     p.position_body_m = contact::Vec3(pos[0], pos[1], pos[2]);
     if (!(pos[2] > 0.0)) {
       s.fail("position_body_m", fmt::format("z = {} m puts the wheel at or above the CG (body z is down; a "
-                                            "landing-gear contact point must be below the CG)", pos[2]));
+                                            "landing-gear contact point must be below the CG)",
+                                            pos[2]));
     }
 
     p.static_load_N = s.number("static_load_N", Range::positive());
@@ -45,7 +46,8 @@ std::vector<contact::LegParams> read_landing_gear(const Section& aircraft_root) 
     p.has_brake = s.boolean_or("has_brake", false);
     if (p.braked_friction < p.rolling_friction) {
       s.fail("braked_friction", fmt::format("{} is below rolling_friction = {}: applying a brake cannot lower the "
-                                            "friction along the wheel", p.braked_friction, p.rolling_friction));
+                                            "friction along the wheel",
+                                            p.braked_friction, p.rolling_friction));
     }
     p.wheel_heading_rad = units::deg_to_rad(s.number_or("wheel_heading_deg", 0.0, Range::closed(-180.0, 180.0)));
 
@@ -58,7 +60,8 @@ std::vector<contact::LegParams> read_landing_gear(const Section& aircraft_root) 
     p.max_entry_depth_m = s.number_or("max_entry_depth_m", 0.1, {0.0, 2.0, true, false});
     if (p.max_entry_depth_m > deflection_m + 0.5) {
       s.fail("max_entry_depth_m", fmt::format("{} m is far beyond the static deflection ({} m): a wheel that deep "
-                                              "under the deck is under it, not on it", p.max_entry_depth_m, deflection_m));
+                                              "under the deck is under it, not on it",
+                                              p.max_entry_depth_m, deflection_m));
     }
     p.initial_recovery_mps = s.number_or("initial_recovery_mps", 0.1, {0.0, 5.0, true, false});
     legs.push_back(p);
@@ -82,7 +85,8 @@ std::vector<contact::LegParams> read_landing_gear(const Section& aircraft_root) 
     tables.front().fail("static_load_N",
                         fmt::format("the static loads of the {} legs put their centre of pressure at x = {:.3f} m, "
                                     "y = {:.3f} m from the CG; at rest they must balance about the CG (within "
-                                    "{:.3f} m, {:.3f} m)", legs.size(), x_cp, y_cp, tol_x, tol_y));
+                                    "{:.3f} m, {:.3f} m)",
+                                    legs.size(), x_cp, y_cp, tol_x, tol_y));
   }
   return legs;
 }

@@ -19,7 +19,7 @@ using units::rad_to_deg;
 // One actuator's table. `unit` scales the file's units to the model's (1 for
 // metres, deg_to_rad(1) for degrees); `rate_key`, `stroke_key` its spelling.
 control_system::ActuatorParams actuator(const Section& s, double unit, std::string_view rate_key,
-                                  std::string_view stroke_key) {
+                                        std::string_view stroke_key) {
   control_system::ActuatorParams a;
   a.natural_frequency_radps = s.number("natural_frequency_radps", Range::positive());
   a.damping_ratio = s.number("damping_ratio", {0.0, 10.0, true, false});
@@ -31,7 +31,7 @@ control_system::ActuatorParams actuator(const Section& s, double unit, std::stri
     a.position_max = v[1] * unit;
   }
   if (auto e = a.validate()) {
-    const std::string_view key = e->key == "rate_limit_per_s" ? rate_key
+    const std::string_view key = e->key == "rate_limit_per_s"        ? rate_key
                                  : e->key.rfind("position_", 0) == 0 ? stroke_key
                                                                      : std::string_view(e->key);
     s.fail(key, e->reason);

@@ -23,7 +23,8 @@ ExecutiveConfig load_executive_config(const std::string& executive_path, const s
     Section root = doc.root();
     Section ex = root.section("executive");
     cfg.n_dt = static_cast<int>(ex.integer_or("steps_per_rev", cfg.n_dt, 8, 4096));
-    cfg.tick_override_ns = static_cast<std::int64_t>(std::llround(ex.number_or("tick_override_us", 0.0, Range::closed(0.0, 1e6)) * 1e3));
+    cfg.tick_override_ns =
+        static_cast<std::int64_t>(std::llround(ex.number_or("tick_override_us", 0.0, Range::closed(0.0, 1e6)) * 1e3));
     cfg.cpu = static_cast<int>(ex.integer_or("cpu", -1, -1, 1023));
     const std::string rt = ex.choice("realtime", {"off", "try", "require"}, "try");
     rt::parse_rt_policy(rt, cfg.rt);

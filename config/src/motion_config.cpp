@@ -15,7 +15,8 @@ namespace {
 // numeric addresses, and a bind address that can reach the peer.
 void check_link_addresses(const Section& s, const std::string& host, const std::string& bind_address) {
   in_addr a{};
-  if (inet_pton(AF_INET, host.c_str(), &a) != 1) s.fail("host", "must be a numeric IPv4 address (got \"" + host + "\")");
+  if (inet_pton(AF_INET, host.c_str(), &a) != 1)
+    s.fail("host", "must be a numeric IPv4 address (got \"" + host + "\")");
   if (bind_address == "0.0.0.0") return;
   if (std::string e = hal::bind_reaches_peer(bind_address, host); !e.empty()) {
     s.fail(s.has("bind_address") ? "bind_address" : "host", e);
@@ -70,8 +71,10 @@ MotionConfig read_motion(const Section& m) {
       tc.scale = t->number_or("scale", tc.scale, Range::closed(0.0, 10.0));
       tc.omega_radps = t->number_or("omega_radps", tc.omega_radps, Range::positive());
       tc.zeta = t->number_or("zeta", tc.zeta, Range::positive());
-      tc.max_tilt_rad = deg_to_rad(t->number_or("max_tilt_deg", units::rad_to_deg(tc.max_tilt_rad), Range{0.0, 45.0, true, false}));
-      tc.max_rate_radps = deg_to_rad(t->number_or("max_rate_deg_s", units::rad_to_deg(tc.max_rate_radps), Range{0.0, 30.0, true, false}));
+      tc.max_tilt_rad =
+          deg_to_rad(t->number_or("max_tilt_deg", units::rad_to_deg(tc.max_tilt_rad), Range{0.0, 45.0, true, false}));
+      tc.max_rate_radps = deg_to_rad(
+          t->number_or("max_rate_deg_s", units::rad_to_deg(tc.max_rate_radps), Range{0.0, 30.0, true, false}));
     }
     if (auto l = w->optional_section("pose_limit")) {
       auto& L = p.washout.pose_limit;
@@ -87,7 +90,9 @@ MotionConfig read_motion(const Section& m) {
   if (auto g = m.optional_section("geometry")) {
     const std::vector<Section> legs = g->array_of_tables("actuator", 0);
     if (!legs.empty()) {
-      if (legs.size() != 6) g->fail("actuator", "needs exactly 6 [[motion.geometry.actuator]] entries (got " + std::to_string(legs.size()) + ")");
+      if (legs.size() != 6)
+        g->fail("actuator",
+                "needs exactly 6 [[motion.geometry.actuator]] entries (got " + std::to_string(legs.size()) + ")");
       for (std::size_t i = 0; i < 6; ++i) {
         p.geometry.base_joint_m[i] = vec3(legs[i], "base_joint_m");
         p.geometry.platform_joint_m[i] = vec3(legs[i], "platform_joint_m");
@@ -99,8 +104,10 @@ MotionConfig read_motion(const Section& m) {
       motion::HexagonSpec h;
       h.base_radius_m = g->number_or("base_radius_m", h.base_radius_m, Range::positive());
       h.platform_radius_m = g->number_or("platform_radius_m", h.platform_radius_m, Range::positive());
-      h.base_pair_angle_rad = deg_to_rad(g->number_or("base_pair_angle_deg", units::rad_to_deg(h.base_pair_angle_rad), Range{0.0, 110.0, true, true}));
-      h.platform_pair_angle_rad = deg_to_rad(g->number_or("platform_pair_angle_deg", units::rad_to_deg(h.platform_pair_angle_rad), Range{0.0, 110.0, true, true}));
+      h.base_pair_angle_rad = deg_to_rad(
+          g->number_or("base_pair_angle_deg", units::rad_to_deg(h.base_pair_angle_rad), Range{0.0, 110.0, true, true}));
+      h.platform_pair_angle_rad = deg_to_rad(g->number_or(
+          "platform_pair_angle_deg", units::rad_to_deg(h.platform_pair_angle_rad), Range{0.0, 110.0, true, true}));
       h.neutral_height_m = g->number_or("neutral_height_m", h.neutral_height_m, Range::positive());
       h.stroke_m = g->number_or("stroke_m", h.stroke_m, Range::positive());
       p.geometry = motion::semi_regular_hexagon(h);
@@ -115,7 +122,8 @@ MotionConfig read_motion(const Section& m) {
   if (auto s = m.optional_section("safety")) {
     p.safety.engage_time_s = s->number_or("engage_time_s", p.safety.engage_time_s, Range{0.0, 60.0, true, false});
     p.safety.park_time_s = s->number_or("park_time_s", p.safety.park_time_s, Range{0.0, 60.0, true, false});
-    p.safety.watchdog_timeout_s = 1e-3 * s->number_or("watchdog_timeout_ms", 1e3 * p.safety.watchdog_timeout_s, Range{0.0, 10000.0, true, false});
+    p.safety.watchdog_timeout_s =
+        1e-3 * s->number_or("watchdog_timeout_ms", 1e3 * p.safety.watchdog_timeout_s, Range{0.0, 10000.0, true, false});
     p.safety.settle_tolerance_m = s->number_or("settle_tolerance_m", p.safety.settle_tolerance_m, Range::positive());
   }
   if (auto o = m.optional_section("output")) {
@@ -125,11 +133,13 @@ MotionConfig read_motion(const Section& m) {
     out.port = static_cast<std::uint16_t>(o->integer_or("port", out.port, 1, 65535));
     out.bind_address = o->string_or("bind_address", out.bind_address);
     check_link_addresses(*o, out.host, out.bind_address);
-    out.rate_hz = o->number_or("rate_hz", out.rate_hz, Range::closed(60.0, 1000.0));  // the sender caps it at the task rate
+    out.rate_hz =
+        o->number_or("rate_hz", out.rate_hz, Range::closed(60.0, 1000.0));  // the sender caps it at the task rate
     out.frame_format = o->string_or("frame_format", out.frame_format);
     if (out.kind == "frame" && out.frame_format.empty()) o->fail("frame_format", "required when kind = \"frame\"");
     out.pose_range_m = o->number_or("pose_range_m", out.pose_range_m, Range::positive());
-    out.pose_range_rad = deg_to_rad(o->number_or("pose_range_deg", units::rad_to_deg(out.pose_range_rad), Range::positive()));
+    out.pose_range_rad =
+        deg_to_rad(o->number_or("pose_range_deg", units::rad_to_deg(out.pose_range_rad), Range::positive()));
     out.status_timeout_ms = o->number_or("status_timeout_ms", out.status_timeout_ms, Range::closed(0.0, 10000.0));
     if (out.kind == "frame" && out.status_timeout_ms > 0.0) {
       o->fail("status_timeout_ms", "a generic frame platform sends no HSMO status; only kind = \"hsmo\" can have one");
@@ -150,7 +160,8 @@ void read_axis(const Section& s, loading::AxisParams& a) {
   a.damping_Ns_per_m = s.number_or("damping_Ns_per_m", a.damping_Ns_per_m, Range::non_negative());
   a.mass_kg = s.number_or("mass_kg", a.mass_kg, Range::positive());
   a.soft_stop_margin_m = s.number_or("soft_stop_margin_m", a.soft_stop_margin_m, Range::non_negative());
-  a.soft_stop_gradient_N_per_m = s.number_or("soft_stop_gradient_N_per_m", a.soft_stop_gradient_N_per_m, Range::non_negative());
+  a.soft_stop_gradient_N_per_m =
+      s.number_or("soft_stop_gradient_N_per_m", a.soft_stop_gradient_N_per_m, Range::non_negative());
   a.trim_rate_mps = s.number_or("trim_rate_mps", a.trim_rate_mps, Range::non_negative());
   a.afcs_trim_limit_mps = s.number_or("afcs_trim_limit_mps", a.afcs_trim_limit_mps, Range::non_negative());
   const std::vector<Section> d = s.array_of_tables("detent", 0);

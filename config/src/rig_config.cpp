@@ -24,9 +24,9 @@ struct HidName {
 };
 // HID Usage Tables 1.12, Generic Desktop (0x01) and Simulation Controls (0x02).
 constexpr HidName kHidNames[] = {
-    {"X", 0x01, 0x30},       {"Y", 0x01, 0x31},        {"Z", 0x01, 0x32},     {"Rx", 0x01, 0x33},
-    {"Ry", 0x01, 0x34},      {"Rz", 0x01, 0x35},       {"Slider", 0x01, 0x36}, {"Dial", 0x01, 0x37},
-    {"Wheel", 0x01, 0x38},   {"Aileron", 0x02, 0xB0},  {"Elevator", 0x02, 0xB8}, {"Rudder", 0x02, 0xBA},
+    {"X", 0x01, 0x30},        {"Y", 0x01, 0x31},          {"Z", 0x01, 0x32},        {"Rx", 0x01, 0x33},
+    {"Ry", 0x01, 0x34},       {"Rz", 0x01, 0x35},         {"Slider", 0x01, 0x36},   {"Dial", 0x01, 0x37},
+    {"Wheel", 0x01, 0x38},    {"Aileron", 0x02, 0xB0},    {"Elevator", 0x02, 0xB8}, {"Rudder", 0x02, 0xBA},
     {"Throttle", 0x02, 0xBB}, {"Collective", 0x02, 0xBC}, {"Cyclic", 0x02, 0xBD},
 };
 
@@ -150,11 +150,13 @@ hal::DeviceSpec read_device(const Section& s) {
   const std::string kind =
       s.choice("kind", {"evdev", "hidraw", "can", "udp", "scripted", "replay_candump", "replay_evdev"}, "");
   if (kind.empty()) s.fail_here(fmt::format("missing required key '{}.kind'", s.path()));
-  const std::pair<const char*, DeviceKind> kinds[] = {
-      {"evdev", DeviceKind::kEvdev},       {"hidraw", DeviceKind::kHidraw},
-      {"can", DeviceKind::kCan},           {"udp", DeviceKind::kUdp},
-      {"scripted", DeviceKind::kScripted}, {"replay_candump", DeviceKind::kReplayCandump},
-      {"replay_evdev", DeviceKind::kReplayEvdev}};
+  const std::pair<const char*, DeviceKind> kinds[] = {{"evdev", DeviceKind::kEvdev},
+                                                      {"hidraw", DeviceKind::kHidraw},
+                                                      {"can", DeviceKind::kCan},
+                                                      {"udp", DeviceKind::kUdp},
+                                                      {"scripted", DeviceKind::kScripted},
+                                                      {"replay_candump", DeviceKind::kReplayCandump},
+                                                      {"replay_evdev", DeviceKind::kReplayEvdev}};
   for (const auto& [n, k] : kinds) {
     if (kind == n) d.kind = k;
   }
@@ -211,7 +213,8 @@ hal::DeviceSpec read_device(const Section& s) {
     sig.is_signed = type == "signed";
     sig.is_float = type == "float32";
     if (sig.is_float && sig.width_bits != 32) g.fail("width_bits", "must be 32 for type = \"float32\"");
-    if (sig.byte_offset + (sig.bit_offset + sig.width_bits + 7) / 8 > 64) g.fail("byte_offset", "signal runs past 64 bytes");
+    if (sig.byte_offset + (sig.bit_offset + sig.width_bits + 7) / 8 > 64)
+      g.fail("byte_offset", "signal runs past 64 bytes");
     sig.scale = g.number_or("scale", 1.0);
     if (sig.scale == 0.0 || !std::isfinite(sig.scale)) g.fail("scale", "must be finite and non-zero");
     sig.offset = g.number_or("offset", 0.0);
@@ -380,9 +383,10 @@ std::string write_rig(const hal::RigSpec& rig) {
   std::string o;
   o += "# hsim rig file (keys: config/rig/README.md)\n";
   o += "[rig]\n";
-  o += fmt::format("name = {}\nfailsafe = {}\nstale_periods = {}\nstale_max_ms = {}\nfailed_after_ms = {}\nrescan_ms = {}\n",
-                   q(rig.name), q(std::string(hal::failsafe_name(rig.failsafe))), num(rig.stale_periods),
-                   num(rig.stale_max_ms), num(rig.failed_after_ms), num(rig.rescan_ms));
+  o += fmt::format(
+      "name = {}\nfailsafe = {}\nstale_periods = {}\nstale_max_ms = {}\nfailed_after_ms = {}\nrescan_ms = {}\n",
+      q(rig.name), q(std::string(hal::failsafe_name(rig.failsafe))), num(rig.stale_periods), num(rig.stale_max_ms),
+      num(rig.failed_after_ms), num(rig.rescan_ms));
   for (const hal::DeviceSpec& d : rig.devices) {
     o += "\n[[device]]\n";
     o += fmt::format("name = {}\nkind = {}\n", q(d.name), q(hal::device_kind_name(d.kind)));
@@ -423,16 +427,18 @@ std::string write_rig(const hal::RigSpec& rig) {
     if (d.time_offset_s != 0.0) o += fmt::format("time_offset_s = {}\n", num(d.time_offset_s));
     for (const hal::HidLayoutField& l : d.hid_layout) {
       o += "\n[[device.layout]]\n";
-      o += fmt::format("report_id = {}\nbit_offset = {}\nbit_size = {}\nsigned = {}\nlogical_min = {}\nlogical_max = {}\n",
-                       l.report_id, l.bit_offset, l.bit_size, l.is_signed, l.logical_min, l.logical_max);
+      o += fmt::format(
+          "report_id = {}\nbit_offset = {}\nbit_size = {}\nsigned = {}\nlogical_min = {}\nlogical_max = {}\n",
+          l.report_id, l.bit_offset, l.bit_size, l.is_signed, l.logical_min, l.logical_max);
     }
     for (const hal::CanSignal& g : d.signals) {
       o += "\n[[device.signal]]\n";
       o += fmt::format("name = {}\ncan_id = {}\n", q(g.name), g.can_id);
       if (g.extended) o += "extended = true\n";
-      o += fmt::format("byte_offset = {}\nbit_offset = {}\nwidth_bits = {}\nendian = {}\ntype = {}\nscale = {}\noffset = {}\n",
-                       g.byte_offset, g.bit_offset, g.width_bits, q(g.big_endian ? "big" : "little"),
-                       q(g.is_float ? "float32" : (g.is_signed ? "signed" : "unsigned")), num(g.scale), num(g.offset));
+      o += fmt::format(
+          "byte_offset = {}\nbit_offset = {}\nwidth_bits = {}\nendian = {}\ntype = {}\nscale = {}\noffset = {}\n",
+          g.byte_offset, g.bit_offset, g.width_bits, q(g.big_endian ? "big" : "little"),
+          q(g.is_float ? "float32" : (g.is_signed ? "signed" : "unsigned")), num(g.scale), num(g.offset));
       if (g.valid_min > -1e299) o += fmt::format("valid_min = {}\n", num(g.valid_min));
       if (g.valid_max < 1e299) o += fmt::format("valid_max = {}\n", num(g.valid_max));
     }

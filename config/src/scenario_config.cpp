@@ -40,8 +40,8 @@ ScenarioConfig load_scenario(const std::string& path, const std::vector<std::str
     if (c.sea_state == 0 && (c.hs_m <= 0.0 || c.tp_s <= 0.0)) {
       sea->fail("sea_state", "0 means: give significant_wave_height_m and peak_period_s (both > 0)");
     }
-    c.wave_from_rel_bow_deg = sea->number_or("wave_from_relative_to_bow_deg", c.wave_from_rel_bow_deg,
-                                             Range::closed(-180.0, 360.0));
+    c.wave_from_rel_bow_deg =
+        sea->number_or("wave_from_relative_to_bow_deg", c.wave_from_rel_bow_deg, Range::closed(-180.0, 360.0));
     c.spreading_s = sea->number_or("spreading_s", c.spreading_s, Range::closed(0.0, 100.0));
   }
   if (auto ship = root.optional_section("ship")) {

@@ -10,7 +10,8 @@ namespace hsim::config {
 std::vector<std::string> airwake_angle_files(const std::string& table_path) {
   Document doc(table_path);
   std::vector<std::string> files;
-  for (const Section& a : doc.root().array_of_tables("angle", 1)) files.push_back(relative_to_file(table_path, a.string("file")));
+  for (const Section& a : doc.root().array_of_tables("angle", 1))
+    files.push_back(relative_to_file(table_path, a.string("file")));
   return files;
 }
 

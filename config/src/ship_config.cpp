@@ -58,13 +58,16 @@ ship::RaoTable load_rao_csv(const std::string& path) {
       if (eq != std::string::npos) {
         const std::string key = trim(line.substr(1, eq - 1)), val = trim(line.substr(eq + 1));
         if (key == "axes") {
-          if (val != "frd" && val != "wamit") throw ConfigError(path, ln, "axes", "must be frd or wamit (got " + val + ")");
+          if (val != "frd" && val != "wamit")
+            throw ConfigError(path, ln, "axes", "must be frd or wamit (got " + val + ")");
           axes = val;
         } else if (key == "phase") {
-          if (val != "lead" && val != "lag") throw ConfigError(path, ln, "phase", "must be lead or lag (got " + val + ")");
+          if (val != "lead" && val != "lag")
+            throw ConfigError(path, ln, "phase", "must be lead or lag (got " + val + ")");
           phase = val;
         } else if (key == "rotation_unit") {
-          if (val != "rad" && val != "deg") throw ConfigError(path, ln, "rotation_unit", "must be rad or deg (got " + val + ")");
+          if (val != "rad" && val != "deg")
+            throw ConfigError(path, ln, "rotation_unit", "must be rad or deg (got " + val + ")");
           rot = val;
         }
       }
@@ -97,7 +100,8 @@ ship::RaoTable load_rao_csv(const std::string& path) {
     const double w = num(f[0], "frequency_radps");
     double h = num(f[1], "heading_deg");
     const int dof = dof_index(trim(f[2]));
-    if (dof < 0) throw ConfigError(path, ln, "dof", "must be surge, sway, heave, roll, pitch or yaw (got '" + trim(f[2]) + "')");
+    if (dof < 0)
+      throw ConfigError(path, ln, "dof", "must be surge, sway, heave, roll, pitch or yaw (got '" + trim(f[2]) + "')");
     double amp = num(f[3], "amplitude");
     double ph = num(f[4], "phase_deg");
     if (!(w > 0.0)) throw ConfigError(path, ln, "frequency_radps", "must be > 0");
@@ -155,8 +159,9 @@ ship::RaoTable load_rao_csv(const std::string& path) {
     for (std::size_t ih = 0; ih < nh; ++ih)
       for (int d = 0; d < ship::kDofs; ++d)
         if (seen[(iw * nh + ih) * ship::kDofs + static_cast<std::size_t>(d)] == 0)
-          throw ConfigError(path, ln, "", fmt::format("incomplete grid: no {} at {} rad/s, {} deg", ship::kDofNames[d],
-                                                      t.omega_radps[iw], t.heading_deg[ih]));
+          throw ConfigError(path, ln, "",
+                            fmt::format("incomplete grid: no {} at {} rad/s, {} deg", ship::kDofNames[d],
+                                        t.omega_radps[iw], t.heading_deg[ih]));
   if (auto e = t.validate()) throw ConfigError(path, ln, "", e->text());
   return t;
 }
@@ -190,7 +195,8 @@ ship::Params load_ship(const std::string& path) {
   m.beam_m = hull.number("beam_m", Range::closed(2.0, 80.0));
   m.draught_m = hull.number("draught_m", Range::closed(0.5, 30.0));
   p.hull.displacement_kg = hull.number("displacement_t", Range::closed(10.0, 5e5)) * 1000.0;
-  const double cb_derived = p.hull.displacement_kg / ship::kSeawaterDensity_kgpm3 / (m.length_pp_m * m.beam_m * m.draught_m);
+  const double cb_derived =
+      p.hull.displacement_kg / ship::kSeawaterDensity_kgpm3 / (m.length_pp_m * m.beam_m * m.draught_m);
   m.block_coefficient = hull.number_or("block_coefficient", cb_derived, Range{0.2, 1.0, true, false});
   if (!(cb_derived > 0.2 && cb_derived <= 1.0))
     hull.fail("displacement_t", fmt::format("gives a block coefficient of {:.3f} with these dimensions", cb_derived));
@@ -201,7 +207,7 @@ ship::Params load_ship(const std::string& path) {
 
   const Section roll = root.section("roll");
   p.roll.model = roll.choice("model", {"oscillator", "table"}, "oscillator") == "table" ? ship::RollModel::kTable
-                                                                                       : ship::RollModel::kOscillator;
+                                                                                        : ship::RollModel::kOscillator;
   p.roll.added_inertia_fraction = roll.number("added_inertia_fraction", Range::closed(0.0, 2.0));
   p.roll.damping_ratio = roll.number("damping_ratio", Range{0.0, 1.0, false, true});
 
@@ -252,7 +258,8 @@ ship::Params load_ship(const std::string& path) {
     ship::MonitorParams& mp = p.monitor;
     mp.roll_limit_deg = mon->number_or("roll_limit_deg", mp.roll_limit_deg, Range{0.0, 45.0, true, true});
     mp.pitch_limit_deg = mon->number_or("pitch_limit_deg", mp.pitch_limit_deg, Range{0.0, 45.0, true, true});
-    mp.heave_rate_limit_mps = mon->number_or("heave_rate_limit_mps", mp.heave_rate_limit_mps, Range{0.0, 20.0, true, true});
+    mp.heave_rate_limit_mps =
+        mon->number_or("heave_rate_limit_mps", mp.heave_rate_limit_mps, Range{0.0, 20.0, true, true});
     mp.min_quiescent_s = mon->number_or("min_quiescent_s", mp.min_quiescent_s, Range::positive());
     mp.roll_period_s = mon->number_or("roll_period_s", mp.roll_period_s, Range::positive());
     mp.pitch_period_s = mon->number_or("pitch_period_s", mp.pitch_period_s, Range::positive());

@@ -80,9 +80,12 @@ double Section::number(std::string_view key, Range range) const {
   const toml::node* n = get(key);
   if (n == nullptr) fail_here(fmt::format("missing required key '{}'", full(key)));
   double v = 0.0;
-  if (auto f = n->value_exact<double>()) v = *f;
-  else if (auto i = n->value_exact<std::int64_t>()) v = static_cast<double>(*i);
-  else fail(key, fmt::format("must be a number (got {})", type_name(*n)));
+  if (auto f = n->value_exact<double>())
+    v = *f;
+  else if (auto i = n->value_exact<std::int64_t>())
+    v = static_cast<double>(*i);
+  else
+    fail(key, fmt::format("must be a number (got {})", type_name(*n)));
   if (!range.contains(v)) fail(key, fmt::format("must be {} (got {})", range.describe(), v));
   return v;
 }
@@ -100,7 +103,8 @@ std::int64_t Section::integer(std::string_view key, std::int64_t min, std::int64
   return *i;
 }
 
-std::int64_t Section::integer_or(std::string_view key, std::int64_t fallback, std::int64_t min, std::int64_t max) const {
+std::int64_t Section::integer_or(std::string_view key, std::int64_t fallback, std::int64_t min,
+                                 std::int64_t max) const {
   return has(key) ? integer(key, min, max) : fallback;
 }
 
@@ -156,17 +160,20 @@ std::vector<double> Section::numbers(std::string_view key, std::size_t min_count
   const toml::array* arr = n->as_array();
   if (arr == nullptr) fail(key, "must be an array of numbers");
   if (arr->size() < min_count || arr->size() > max_count) {
-    fail(key, min_count == max_count ? fmt::format("must have {} elements (got {})", min_count, arr->size())
-                                     : fmt::format("must have {} to {} elements (got {})", min_count, max_count,
-                                                   arr->size()));
+    fail(key, min_count == max_count
+                  ? fmt::format("must have {} elements (got {})", min_count, arr->size())
+                  : fmt::format("must have {} to {} elements (got {})", min_count, max_count, arr->size()));
   }
   std::vector<double> out;
   for (std::size_t i = 0; i < arr->size(); ++i) {
     const toml::node& e = *arr->get(i);
     double v = 0.0;
-    if (auto f = e.value_exact<double>()) v = *f;
-    else if (auto iv = e.value_exact<std::int64_t>()) v = static_cast<double>(*iv);
-    else throw ConfigError(file_, line_of_node(e), fmt::format("{}[{}]", full(key), i), "must be a number");
+    if (auto f = e.value_exact<double>())
+      v = *f;
+    else if (auto iv = e.value_exact<std::int64_t>())
+      v = static_cast<double>(*iv);
+    else
+      throw ConfigError(file_, line_of_node(e), fmt::format("{}[{}]", full(key), i), "must be a number");
     if (!range.contains(v)) {
       throw ConfigError(file_, line_of_node(e), fmt::format("{}[{}]", full(key), i),
                         fmt::format("must be {} (got {})", range.describe(), v));
@@ -207,7 +214,8 @@ std::vector<std::string> Section::strings(std::string_view key, std::size_t min_
   const toml::array* arr = optional_array(key, min_count, "strings");
   for (std::size_t i = 0; arr != nullptr && i < arr->size(); ++i) {
     const auto v = arr->get(i)->value_exact<std::string>();
-    if (!v) throw ConfigError(file_, line_of_node(*arr->get(i)), fmt::format("{}[{}]", full(key), i), "must be a string");
+    if (!v)
+      throw ConfigError(file_, line_of_node(*arr->get(i)), fmt::format("{}[{}]", full(key), i), "must be a string");
     out.push_back(*v);
   }
   return out;
@@ -218,11 +226,18 @@ std::vector<std::string> Section::values_as_text(std::string_view key, std::size
   const toml::array* arr = optional_array(key, min_count, "numbers, strings or booleans");
   for (std::size_t i = 0; arr != nullptr && i < arr->size(); ++i) {
     const toml::node& e = *arr->get(i);
-    if (auto iv = e.value_exact<std::int64_t>()) out.push_back(fmt::format("{}", *iv));
-    else if (auto f = e.value_exact<double>()) out.push_back(fmt::format("{}", *f).find_first_of(".eEn") == std::string::npos ? fmt::format("{}.0", *f) : fmt::format("{}", *f));
-    else if (auto b = e.value_exact<bool>()) out.push_back(*b ? "true" : "false");
-    else if (auto str = e.value_exact<std::string>()) out.push_back(fmt::format("\"{}\"", *str));
-    else throw ConfigError(file_, line_of_node(e), fmt::format("{}[{}]", full(key), i), "must be a number, a string or a boolean");
+    if (auto iv = e.value_exact<std::int64_t>())
+      out.push_back(fmt::format("{}", *iv));
+    else if (auto f = e.value_exact<double>())
+      out.push_back(fmt::format("{}", *f).find_first_of(".eEn") == std::string::npos ? fmt::format("{}.0", *f)
+                                                                                     : fmt::format("{}", *f));
+    else if (auto b = e.value_exact<bool>())
+      out.push_back(*b ? "true" : "false");
+    else if (auto str = e.value_exact<std::string>())
+      out.push_back(fmt::format("\"{}\"", *str));
+    else
+      throw ConfigError(file_, line_of_node(e), fmt::format("{}[{}]", full(key), i),
+                        "must be a number, a string or a boolean");
   }
   return out;
 }
@@ -252,7 +267,8 @@ namespace {
 void refuse_binary(std::string_view text, const std::string& path) {
   const auto nul = text.find('\0');
   if (nul == std::string_view::npos) return;
-  const auto line = 1 + static_cast<std::int64_t>(std::count(text.begin(), text.begin() + static_cast<long>(nul), '\n'));
+  const auto line =
+      1 + static_cast<std::int64_t>(std::count(text.begin(), text.begin() + static_cast<long>(nul), '\n'));
   throw ConfigError(path, line, "", "contains a NUL byte (a TOML file is UTF-8 text)");
 }
 }  // namespace
@@ -323,7 +339,8 @@ void Document::apply_override(const std::string& assignment) {
 Section Document::root() const { return Section(&table_, path_, "", 1, used_); }
 
 namespace {
-void check_used(const toml::table& t, const std::string& prefix, const Section::UsedKeys& used, const std::string& file) {
+void check_used(const toml::table& t, const std::string& prefix, const Section::UsedKeys& used,
+                const std::string& file) {
   for (const auto& [k, node] : t) {
     const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
     if (!used.contains(key)) {

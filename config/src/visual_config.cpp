@@ -34,10 +34,12 @@ VisualConfig read_visual(const Section& v) {
   for (const Section& d : v.array_of_tables("destination", 0)) {
     VisualDestinationConfig dc;
     dc.protocol = d.choice("protocol", kProtocols, "");
-    if (dc.protocol.empty()) d.fail("protocol", "is required (one of hsim-visual, flightgear-fdm, flightgear-ship, xplane)");
+    if (dc.protocol.empty())
+      d.fail("protocol", "is required (one of hsim-visual, flightgear-fdm, flightgear-ship, xplane)");
     dc.host = d.string_or("host", "127.0.0.1");
     in_addr a{};
-    if (inet_pton(AF_INET, dc.host.c_str(), &a) != 1) d.fail("host", "must be a numeric IPv4 address (got \"" + dc.host + "\")");
+    if (inet_pton(AF_INET, dc.host.c_str(), &a) != 1)
+      d.fail("host", "must be a numeric IPv4 address (got \"" + dc.host + "\")");
     dc.port = static_cast<std::uint16_t>(d.integer_or("port", default_port(dc.protocol), 1, 65535));
     dc.every_frames = static_cast<std::uint32_t>(d.integer_or("every_frames", 1, 1, 1000));
     c.destinations.push_back(dc);
@@ -47,18 +49,20 @@ VisualConfig read_visual(const Section& v) {
   for (const auto& d : c.destinations) fg_ship |= d.protocol == "flightgear-ship";
   if (auto fg = v.optional_section("flightgear")) {
     c.fg_ship_callsign = fg->string_or("ship_callsign", c.fg_ship_callsign);
-    if (c.fg_ship_callsign.empty() || c.fg_ship_callsign.size() > 7) fg->fail("ship_callsign", "must be 1..7 characters");
+    if (c.fg_ship_callsign.empty() || c.fg_ship_callsign.size() > 7)
+      fg->fail("ship_callsign", "must be 1..7 characters");
     c.fg_ship_model = fg->string_or("ship_model", c.fg_ship_model);
     if (c.fg_ship_model.size() > 95) fg->fail("ship_model", "must be at most 95 characters");
     if (fg_ship && c.fg_ship_model.empty()) fg->fail("ship_model", "must name a model (a path relative to FG_ROOT)");
   }
   if (auto xp = v.optional_section("xplane")) {
     c.xplane_ship_index = static_cast<std::int32_t>(xp->integer_or("ship_index", c.xplane_ship_index, -1, 19));
-    c.xplane_override_period_frames =
-        static_cast<std::uint32_t>(xp->integer_or("override_period_frames", c.xplane_override_period_frames, 1, 100000));
+    c.xplane_override_period_frames = static_cast<std::uint32_t>(
+        xp->integer_or("override_period_frames", c.xplane_override_period_frames, 1, 100000));
   }
   c.send_buffer_bytes = static_cast<std::int32_t>(v.integer_or("send_buffer_bytes", 0, 0, 16 * 1024 * 1024));
-  c.scene_period_frames = static_cast<std::uint32_t>(v.integer_or("scene_period_frames", c.scene_period_frames, 1, 100000));
+  c.scene_period_frames =
+      static_cast<std::uint32_t>(v.integer_or("scene_period_frames", c.scene_period_frames, 1, 100000));
   return c;
 }
 
@@ -70,7 +74,8 @@ VisualConfig default_visual() {
 
 VisualDestinationConfig parse_visual_destination(const std::string& spec) {
   const auto a = spec.find(':');
-  if (a == std::string::npos || a == 0) throw std::invalid_argument("must be protocol:host[:port] (got \"" + spec + "\")");
+  if (a == std::string::npos || a == 0)
+    throw std::invalid_argument("must be protocol:host[:port] (got \"" + spec + "\")");
   VisualDestinationConfig d;
   d.protocol = spec.substr(0, a);
   bool known = false;

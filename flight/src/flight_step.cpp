@@ -88,7 +88,7 @@ void FlightStep::frozen_state(SimState& s) const noexcept {
 // ------------------------------------------------------------ stages 1 and 2
 
 SelectionOut FlightStep::select_controls(std::uint64_t tick, double dt_s, const PilotOut& pilot,
-                                        const CockpitSample* cockpit) noexcept {
+                                         const CockpitSample* cockpit) noexcept {
   tick_ = tick;
   dt_s_ = dt_s;
   t_s_ = static_cast<double>(tick) * dt_s;

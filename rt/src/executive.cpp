@@ -35,7 +35,8 @@ Executive::Executive(std::span<const ScheduledTask> rows, ExecutiveOptions optio
   for (std::size_t i = 0; i < table_.size(); ++i) priority_[i] = priority_of(table_, i);
   order_.resize(table_.size());
   for (std::size_t i = 0; i < order_.size(); ++i) order_[i] = i;
-  std::stable_sort(order_.begin(), order_.end(), [&](std::size_t a, std::size_t b) { return priority_[a] > priority_[b]; });
+  std::stable_sort(order_.begin(), order_.end(),
+                   [&](std::size_t a, std::size_t b) { return priority_[a] > priority_[b]; });
   stats_.reserve(table_.size());
   for (std::size_t i = 0; i < table_.size(); ++i) stats_.push_back(std::make_unique<TaskStats>());
 }
@@ -99,7 +100,8 @@ void Executive::job(std::size_t i, std::uint64_t k, Nanos release, Nanos wake, b
   const Nanos cpu0 = thread_cpu ? thread_cpu_now() : monotonic_now();
   tasks_[i]->step(ctx);
   const Nanos cpu1 = thread_cpu ? thread_cpu_now() : monotonic_now();
-  const Nanos end = options_.clock == ClockKind::kVirtual ? release + (cpu1 - cpu0) : (thread_cpu ? monotonic_now() : cpu1);
+  const Nanos end =
+      options_.clock == ClockKind::kVirtual ? release + (cpu1 - cpu0) : (thread_cpu ? monotonic_now() : cpu1);
 
   const Nanos cpu = cpu1 - cpu0;
   const Nanos response = end - release;
@@ -118,8 +120,10 @@ void Executive::job(std::size_t i, std::uint64_t k, Nanos release, Nanos wake, b
     const Nanos late = wake - release;
     const Nanos preempted = (end - wake) - cpu;
     MissCause cause = MissCause::kLongStep;
-    if (late >= cpu && late >= preempted) cause = backlog ? MissCause::kBacklog : MissCause::kLateWakeup;
-    else if (preempted > cpu) cause = MissCause::kPreempted;
+    if (late >= cpu && late >= preempted)
+      cause = backlog ? MissCause::kBacklog : MissCause::kLateWakeup;
+    else if (preempted > cpu)
+      cause = MissCause::kPreempted;
     st.bump(st.miss_causes[static_cast<int>(cause)]);
     st.log_miss({ctx.tick, late, cpu, preempted, cause});
   }
@@ -282,8 +286,8 @@ bool Executive::run_real(std::uint64_t ticks) {
   rt_status_.affinity = affinity_ok;
 
   if (fatal.empty() && require && !rt_status_.realtime()) {
-    fatal = "--rt=require: " + (rt_status_.problems.empty() ? std::string("real time not available")
-                                                           : rt_status_.problems.front());
+    fatal = "--rt=require: " +
+            (rt_status_.problems.empty() ? std::string("real time not available") : rt_status_.problems.front());
   }
   if (!fatal.empty()) {
     stop();

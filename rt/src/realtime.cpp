@@ -15,10 +15,14 @@
 namespace hsim::rt {
 
 bool parse_rt_policy(const std::string& text, RtPolicy& out) noexcept {
-  if (text == "off") out = RtPolicy::kOff;
-  else if (text == "try") out = RtPolicy::kTry;
-  else if (text == "require") out = RtPolicy::kRequire;
-  else return false;
+  if (text == "off")
+    out = RtPolicy::kOff;
+  else if (text == "try")
+    out = RtPolicy::kTry;
+  else if (text == "require")
+    out = RtPolicy::kRequire;
+  else
+    return false;
   return true;
 }
 
@@ -91,11 +95,13 @@ int last_online_cpu() noexcept {
 
 std::string explain_sched_error(int err) {
   if (err == EPERM) {
-    std::string why = "SCHED_FIFO refused (EPERM): run as root, grant CAP_SYS_NICE, or raise RLIMIT_RTPRIO "
-                      "(/etc/security/limits.conf: @realtime - rtprio 99)";
+    std::string why =
+        "SCHED_FIFO refused (EPERM): run as root, grant CAP_SYS_NICE, or raise RLIMIT_RTPRIO "
+        "(/etc/security/limits.conf: @realtime - rtprio 99)";
     std::ifstream rt("/proc/sys/kernel/sched_rt_runtime_us");
     long runtime = 0;
-    if (rt >> runtime && runtime == 0) why += "; RT throttling gives real-time tasks no runtime (sched_rt_runtime_us = 0)";
+    if (rt >> runtime && runtime == 0)
+      why += "; RT throttling gives real-time tasks no runtime (sched_rt_runtime_us = 0)";
     return why;
   }
   return fmt::format("SCHED_FIFO refused: {}", std::strerror(err));

@@ -37,9 +37,8 @@ nlohmann::json miss_list(const TaskStats& s, Nanos tick_ns) {
 }  // namespace
 
 nlohmann::json rt_status_json(const RtStatus& s) {
-  return {{"realtime", s.realtime()}, {"sched_fifo", s.fifo},        {"mlockall", s.mlock},
-          {"affinity", s.affinity},   {"cpu_dma_latency", s.dma_latency}, {"cpu", s.cpu},
-          {"problems", s.problems}};
+  return {{"realtime", s.realtime()},         {"sched_fifo", s.fifo}, {"mlockall", s.mlock},   {"affinity", s.affinity},
+          {"cpu_dma_latency", s.dma_latency}, {"cpu", s.cpu},         {"problems", s.problems}};
 }
 
 std::string format_table(const Executive& ex) {
@@ -47,21 +46,20 @@ std::string format_table(const Executive& ex) {
   out += fmt::format("Executive statistics: tick {:.3f} ms, elapsed {:.3f} s, {}\n",
                      static_cast<double>(ex.options().tick_ns) / 1e6, static_cast<double>(ex.elapsed_ns()) / 1e9,
                      ex.options().clock == ClockKind::kVirtual ? "virtual clock"
-                     : ex.rt_status().realtime()             ? fmt::format("real time (SCHED_FIFO, CPU {})", ex.rt_status().cpu)
-                                                             : "NOT real time");
+                     : ex.rt_status().realtime() ? fmt::format("real time (SCHED_FIFO, CPU {})", ex.rt_status().cpu)
+                                                 : "NOT real time");
   out += "--- times in microseconds; response = finish - intended release; wake-up = start - intended release ---\n";
-  out += fmt::format("{:<11}{:>4}{:>9}{:>9}{:>7}{:>6}{:>6}  {:>22}  {:>29}  {:>17}\n", "TASK", "PRI", "PERIOD",
-                     "COUNT", "MISSED", "SKIP", "LATE", "CPU min/avg/max", "RESPONSE min/avg/p99/max",
-                     "WAKE-UP p50/p99/max");
+  out += fmt::format("{:<11}{:>4}{:>9}{:>9}{:>7}{:>6}{:>6}  {:>22}  {:>29}  {:>17}\n", "TASK", "PRI", "PERIOD", "COUNT",
+                     "MISSED", "SKIP", "LATE", "CPU min/avg/max", "RESPONSE min/avg/p99/max", "WAKE-UP p50/p99/max");
   for (const TaskReport& r : ex.reports()) {
     const TaskStats& s = *r.stats;
-    out += fmt::format("{:<11}{:>4}{:>9.1f}{:>9}{:>7}{:>6}{:>6}  {:>6.1f}/{:>6.1f}/{:>7.1f}  {:>6.1f}/{:>6.1f}/{:>6.0f}/{:>7.1f}  "
-                       "{:>5.0f}/{:>5.0f}/{:>5.0f}\n",
-                       r.name, r.priority, us(r.period_ns), s.releases.load(), s.deadline_misses.load(),
-                       s.skipped_releases.load(), s.late_releases.load(), us(s.cpu.min_or_zero()), us(s.cpu.mean()),
-                       us(s.cpu.max), us(s.response.min_or_zero()), us(s.response.mean()),
-                       s.response_hist.percentile_us(0.99), us(s.response.max), s.wakeup_hist.percentile_us(0.50),
-                       s.wakeup_hist.percentile_us(0.99), us(s.wakeup_max_ns.load()));
+    out += fmt::format(
+        "{:<11}{:>4}{:>9.1f}{:>9}{:>7}{:>6}{:>6}  {:>6.1f}/{:>6.1f}/{:>7.1f}  {:>6.1f}/{:>6.1f}/{:>6.0f}/{:>7.1f}  "
+        "{:>5.0f}/{:>5.0f}/{:>5.0f}\n",
+        r.name, r.priority, us(r.period_ns), s.releases.load(), s.deadline_misses.load(), s.skipped_releases.load(),
+        s.late_releases.load(), us(s.cpu.min_or_zero()), us(s.cpu.mean()), us(s.cpu.max), us(s.response.min_or_zero()),
+        us(s.response.mean()), s.response_hist.percentile_us(0.99), us(s.response.max),
+        s.wakeup_hist.percentile_us(0.50), s.wakeup_hist.percentile_us(0.99), us(s.wakeup_max_ns.load()));
     const std::uint64_t misses = s.deadline_misses.load();
     if (misses > 0) {
       out += fmt::format("{:<11}   misses by cause: late wake-up {}, long step {}, preempted {}, backlog {}\n", "",
@@ -78,10 +76,11 @@ std::string format_table(const Executive& ex) {
       }
       if (n > 0) {
         const MissRecord& w = s.miss_log[worst];
-        out += fmt::format("{:<11}   worst of the first {}: tick {} (t = {:.3f} s), {}: woke {:.0f} us late, ran {:.0f} us, "
-                           "preempted {:.0f} us (every one in the JSON report)\n",
-                           "", n, w.tick, static_cast<double>(w.tick) * static_cast<double>(ex.options().tick_ns) * 1e-9,
-                           cause_name(w.cause), us(w.wakeup_late_ns), us(w.cpu_ns), us(w.preempted_ns));
+        out += fmt::format(
+            "{:<11}   worst of the first {}: tick {} (t = {:.3f} s), {}: woke {:.0f} us late, ran {:.0f} us, "
+            "preempted {:.0f} us (every one in the JSON report)\n",
+            "", n, w.tick, static_cast<double>(w.tick) * static_cast<double>(ex.options().tick_ns) * 1e-9,
+            cause_name(w.cause), us(w.wakeup_late_ns), us(w.cpu_ns), us(w.preempted_ns));
       }
     }
   }

@@ -57,10 +57,11 @@ SchedulabilityReport analyse(std::span<const AnalysisTask> tasks) {
 }
 
 std::string SchedulabilityReport::explain() const {
-  std::string out = fmt::format("total utilisation {:.3f} (Liu & Layland bound for {} tasks: {:.3f}, {}); "
-                                "response-time analysis: {}\n",
-                                utilisation, tasks.size(), liu_layland_bound,
-                                passes_liu_layland ? "met" : "exceeded", schedulable ? "schedulable" : "NOT schedulable");
+  std::string out = fmt::format(
+      "total utilisation {:.3f} (Liu & Layland bound for {} tasks: {:.3f}, {}); "
+      "response-time analysis: {}\n",
+      utilisation, tasks.size(), liu_layland_bound, passes_liu_layland ? "met" : "exceeded",
+      schedulable ? "schedulable" : "NOT schedulable");
   for (const TaskVerdict& v : tasks) {
     out += fmt::format("  {:<12} U = {:.3f}  R = {:>9.1f} us  D = {:>9.1f} us  {}\n", v.name, v.utilisation,
                        static_cast<double>(v.response_ns) / 1e3, static_cast<double>(v.deadline_ns) / 1e3,

@@ -4,7 +4,7 @@
 namespace hsim::tasks {
 
 AfcsTask::AfcsTask(const afcs::Params& params, const afcs::ModeRequest& modes, const std::array<double, 4>& trim_stick,
-                 Io io) noexcept
+                   Io io) noexcept
     : params_(params), modes_(modes), trim_stick_(trim_stick), io_(io) {
   afcs::PilotInput pin;
   pin.stick = trim_stick;
@@ -82,7 +82,7 @@ void AfcsTask::step(const rt::TickContext& ctx) noexcept {
 
 std::unique_ptr<rt::Task> make_afcs_task(TaskParts& p) {
   return std::make_unique<AfcsTask>(p.setup.afcs, p.setup.afcs_modes, p.trim.stick,
-                                   AfcsTask::Io{p.data.state, p.data.selection, p.data.afcs});
+                                    AfcsTask::Io{p.data.state, p.data.selection, p.data.afcs});
 }
 
 }  // namespace hsim::tasks

@@ -77,8 +77,10 @@ void LoadingTask::step(const rt::TickContext& ctx) noexcept {
   }
   LoadingReport& r = report_;
   if (r.link_open) {
-    if (source_.link().send(cmd, now)) ++r.commands_sent;
-    else ++r.send_errors;
+    if (source_.link().send(cmd, now))
+      ++r.commands_sent;
+    else
+      ++r.send_errors;
   }
   hal::SourceOutput out;
   hub_.set_connected(0, r.link_open, now);  // a link that is open but silent goes stale
@@ -119,7 +121,9 @@ void LoadingTask::step(const rt::TickContext& ctx) noexcept {
 }
 
 bool loading_task_present(const SimSetup& s) { return s.loading.has_value(); }
-std::uint32_t loading_task_divisor(const SimSetup& s) { return LoadingTask::divisor_for(s.loading->link.rate_hz, s.dt_s); }
+std::uint32_t loading_task_divisor(const SimSetup& s) {
+  return LoadingTask::divisor_for(s.loading->link.rate_hz, s.dt_s);
+}
 
 std::unique_ptr<rt::Task> make_loading_task(TaskParts& p) {
   const SimSetup& s = p.setup;

@@ -112,8 +112,10 @@ const motion::MotionOutput& MotionTask::run(bool quit, std::int64_t now_ns, bool
   r.platform_silent = silent;
   r.platform_mode = static_cast<std::uint8_t>(sender_.last_status().mode);
   const double t_s = static_cast<double>(r.steps) * period_s_;
-  if (in.fresh_state) r.last_fresh_s = t_s;
-  else ++r.stale_steps;
+  if (in.fresh_state)
+    r.last_fresh_s = t_s;
+  else
+    ++r.stale_steps;
   if (before != motion::SafetyState::kParking && o.state == motion::SafetyState::kParking &&
       o.park_reason == motion::ParkReason::kWatchdog) {
     ++r.watchdog_parks;

@@ -47,7 +47,7 @@ void PilotTask::step(const rt::TickContext& ctx) noexcept {
 
 std::unique_ptr<rt::Task> make_pilot_task(TaskParts& p) {
   return std::make_unique<PilotTask>(p.setup.pilot, p.trim, p.setup.scenario.autopilot,
-                                         PilotTask::Io{p.data.state, p.data.pilot});
+                                     PilotTask::Io{p.data.state, p.data.pilot});
 }
 
 }  // namespace hsim::tasks

@@ -33,7 +33,8 @@ Simulation::Simulation(const SimSetup& setup) : setup_(setup), heli_(setup.aircr
       spec.seed = setup_.scenario.seed * 0x9E3779B97F4A7C15ULL + 0xA17;
       airwake_box_ = std::make_unique<airwake::TurbulenceBox>(spec);
     }
-    airwake_ = std::make_unique<airwake::ShipAirwake>(*airwake_table_, airwake_box_.get(), setup_.ship.deck.spot_ship_m);
+    airwake_ =
+        std::make_unique<airwake::ShipAirwake>(*airwake_table_, airwake_box_.get(), setup_.ship.deck.spot_ship_m);
   }
 
   double wheel_z = 0.0;
@@ -51,8 +52,8 @@ Simulation::Simulation(const SimSetup& setup) : setup_(setup), heli_(setup.aircr
   topt.dt_s = setup_.dt_s;
   trim_ = heli::trim(heli_, target, topt);
   if (!trim_.converged) {
-    throw std::runtime_error(fmt::format("cannot trim the start condition ({:.0f} kt at {:.0f} m): {}",
-                                         target.speed_kt, target.altitude_m, trim_.message));
+    throw std::runtime_error(fmt::format("cannot trim the start condition ({:.0f} kt at {:.0f} m): {}", target.speed_kt,
+                                         target.altitude_m, trim_.message));
   }
   pilot_trim_.stick = {trim_.pilot.long_cyclic, trim_.pilot.lat_cyclic, trim_.pilot.collective, trim_.pilot.pedal};
   pilot_trim_.pitch_rad = trim_.pitch_rad;
@@ -63,8 +64,10 @@ Simulation::Simulation(const SimSetup& setup) : setup_(setup), heli_(setup.aircr
 
   // The tasks, each made by its row of the schedule with the channels it
   // reads and publishes (tasks/data_path.hpp).
-  TaskParts parts{setup_, flight::FlightModels{heli_, contact_, *ship_, airwake_.get()}, start_state, pilot_trim_,
-                  data_, instructor_, recorder_, scene_};
+  TaskParts parts{setup_,      flight::FlightModels{heli_, contact_, *ship_, airwake_.get()},
+                  start_state, pilot_trim_,
+                  data_,       instructor_,
+                  recorder_,   scene_};
   for (const ScheduleRow& row : kSchedule) {
     if (task_present(row.id, setup_)) tasks_[static_cast<std::size_t>(row.id)] = row.make(parts);
   }
@@ -85,7 +88,8 @@ Simulation::Simulation(const SimSetup& setup) : setup_(setup), heli_(setup.aircr
     for (std::size_t i = 0; i < setup_.test_faults.storm_count; ++i) {
       const TaskId id = setup_.test_faults.storms[i].task;
       auto& storm = storms_[static_cast<std::size_t>(id)];
-      if (rt::Task* t = task(id); t != nullptr && !storm) storm = std::make_unique<StormTask>(*t, id, setup_.test_faults);
+      if (rt::Task* t = task(id); t != nullptr && !storm)
+        storm = std::make_unique<StormTask>(*t, id, setup_.test_faults);
     }
   }
   // The model tasks besides dynamics hold while frozen and restart at a

@@ -28,9 +28,9 @@ std::array<double, 3> arr(const heli::Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
 void set_sea(hal::VisualSceneSea& out, const ship::SeaParams& p) {
   using hal::SceneSpectrum;
-  out.spectrum = !(p.hs_m > 0.0) ? SceneSpectrum::kCalm
+  out.spectrum = !(p.hs_m > 0.0)                              ? SceneSpectrum::kCalm
                  : p.spectrum == ship::SpectrumKind::kJonswap ? SceneSpectrum::kJonswap
-                                                             : SceneSpectrum::kPiersonMoskowitz;
+                                                              : SceneSpectrum::kPiersonMoskowitz;
   out.n_frequencies = static_cast<std::uint32_t>(p.n_frequencies);
   out.n_directions = static_cast<std::uint32_t>(p.n_directions);
   out.seed = p.seed;
@@ -129,7 +129,8 @@ hal::VisualFrame VisualTask::frame(const SimState& s) noexcept {
   sh.q_world_ship = s.q_deck;
   sh.spot_position_ned_m = s.spot_pos_ned_m;
   sh.spot_velocity_ned_mps = s.spot_vel_ned_mps;
-  sh.velocity_ned_mps = {s.ship_speed_mps * std::cos(s.ship_heading_rad), s.ship_speed_mps * std::sin(s.ship_heading_rad), 0.0};
+  sh.velocity_ned_mps = {s.ship_speed_mps * std::cos(s.ship_heading_rad),
+                         s.ship_speed_mps * std::sin(s.ship_heading_rad), 0.0};
   hal::VisualHud& hud = f.hud;
   hud.airspeed_mps = s.airspeed_mps;
   hud.radar_height_m = s.radar_height_m;

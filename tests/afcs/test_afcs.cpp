@@ -66,7 +66,7 @@ TEST(Sas, SeriesCommandNeverExceedsAuthority) {
   m.attitude_hold = true;
   PilotInput pilot;
   Sensors s;
-  s.q_radps = 5.0;   // huge rates
+  s.q_radps = 5.0;  // huge rates
   s.p_radps = -5.0;
   s.r_radps = 5.0;
   s.pitch_rad = 0.5;

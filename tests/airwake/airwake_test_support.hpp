@@ -22,7 +22,8 @@ inline TableData make_table(std::vector<double> angles, bool mirror,
     for (std::size_t k = 0; k < t.z.count; ++k) {
       for (std::size_t j = 0; j < t.y.count; ++j) {
         for (std::size_t i = 0; i < t.x.count; ++i) {
-          t.cells.push_back(f(a, t.x.first + t.x.step * static_cast<double>(i), t.y.first + t.y.step * static_cast<double>(j),
+          t.cells.push_back(f(a, t.x.first + t.x.step * static_cast<double>(i),
+                              t.y.first + t.y.step * static_cast<double>(j),
                               t.z.first + t.z.step * static_cast<double>(k)));
         }
       }

@@ -149,8 +149,9 @@ class Malformed : public ::testing::Test {
                                          "y_m = { first = -5.0, step = 10.0, count = 2 }\n"
                                          "z_m = { first = -20.0, step = 10.0, count = 2 }\n"
                                        : grid;
-    std::ofstream(dir_ / "w.toml") << "[airwake]\nname = \"test\"\n" << toml_extra << "\n[grid]\n" << g
-                                   << "\n[[angle]]\nfrom_bow_deg = 0.0\nfile = \"a0.csv\"\n"
+    std::ofstream(dir_ / "w.toml") << "[airwake]\nname = \"test\"\n"
+                                   << toml_extra << "\n[grid]\n"
+                                   << g << "\n[[angle]]\nfrom_bow_deg = 0.0\nfile = \"a0.csv\"\n"
                                    << "\n[[angle]]\nfrom_bow_deg = 30.0\nfile = \"a30.csv\"\n";
     std::ofstream(dir_ / "a0.csv") << "# angle 0\nx_m,y_m,z_m,u,v,w,intensity\n" << rows0;
     std::ofstream(dir_ / "a30.csv") << "x_m,y_m,z_m,u,v,w,intensity\n" << good_rows();
@@ -185,13 +186,15 @@ TEST_F(Malformed, AWellFormedTableLoads) {
 
 TEST_F(Malformed, ARaggedTableIsRefusedAtTheRowThatBreaksTheGrid) {
   std::string rows = good_rows();
-  rows.erase(rows.find("-40.0,-5.0,-20.0"), rows.find('\n', rows.find("-40.0,-5.0,-20.0")) + 1);  // the second row missing
+  rows.erase(rows.find("-40.0,-5.0,-20.0"),
+             rows.find('\n', rows.find("-40.0,-5.0,-20.0")) + 1);  // the second row missing
   const std::string e = error_of(write("", rows));
   EXPECT_NE(e.find("a0.csv:4: x_m: row 2 must be the grid point (-40.000, -5.000, -20.000)"), std::string::npos) << e;
   const std::string e2 = error_of(write("", good_rows().substr(0, good_rows().rfind("-50.0,5.0,-10.0"))));
   EXPECT_NE(e2.find("ends after 6 of the grid's 8 points"), std::string::npos) << e2;
-  EXPECT_NE(error_of(write("", good_rows() + "0.0,0.0,0.0,-1,0,0,0\n")).find("a0.csv:11: more rows than the grid's 8 points"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of(write("", good_rows() + "0.0,0.0,0.0,-1,0,0,0\n")).find("a0.csv:11: more rows than the grid's 8 points"),
+      std::string::npos);
   std::string short_row = good_rows();
   short_row.replace(short_row.find(",0.1\n"), 5, "\n");
   EXPECT_NE(error_of(write("", short_row)).find("a0.csv:3: expected 7 comma-separated fields"), std::string::npos);
@@ -200,7 +203,8 @@ TEST_F(Malformed, ARaggedTableIsRefusedAtTheRowThatBreaksTheGrid) {
 TEST_F(Malformed, NanWrongUnitsAndBadAxesAreRefusedWithTheKey) {
   std::string rows = good_rows();
   rows.replace(rows.find("-1.0,0.0,0.0,0.1"), 16, "-1.0,nan,0.0,0.1");
-  EXPECT_NE(error_of(write("", rows)).find("a0.csv:3: v: not finite (nan)"), std::string::npos) << error_of(write("", rows));
+  EXPECT_NE(error_of(write("", rows)).find("a0.csv:3: v: not finite (nan)"), std::string::npos)
+      << error_of(write("", rows));
   rows = good_rows();
   rows.replace(rows.find("-1.0,0.0,0.0,0.1"), 16, "-12.5,0.0,0.0,0.1");
   EXPECT_NE(error_of(write("", rows)).find("a0.csv:3: u: -12.5 is not a normalised velocity"), std::string::npos);
@@ -213,9 +217,10 @@ TEST_F(Malformed, NanWrongUnitsAndBadAxesAreRefusedWithTheKey) {
                                        "y_m = { first = -5.0, step = 10.0, count = 2 }\n"
                                        "z_m = { first = -20.0, step = 10.0, count = 2 }\n"));
   EXPECT_NE(e.find("w.toml:5: grid.x_m.step"), std::string::npos) << e;
-  std::ofstream(dir_ / "w2.toml") << "[airwake]\n[grid]\nx_m = { first = 0.0, step = 1.0, count = 2 }\n"
-                                  << "y_m = { first = 0.0, step = 1.0, count = 2 }\nz_m = { first = 0.0, step = 1.0, count = 2 }\n"
-                                  << "[[angle]]\nfrom_bow_deg = 30.0\nfile = \"a0.csv\"\n[[angle]]\nfrom_bow_deg = 0.0\nfile = \"a0.csv\"\n";
+  std::ofstream(dir_ / "w2.toml")
+      << "[airwake]\n[grid]\nx_m = { first = 0.0, step = 1.0, count = 2 }\n"
+      << "y_m = { first = 0.0, step = 1.0, count = 2 }\nz_m = { first = 0.0, step = 1.0, count = 2 }\n"
+      << "[[angle]]\nfrom_bow_deg = 30.0\nfile = \"a0.csv\"\n[[angle]]\nfrom_bow_deg = 0.0\nfile = \"a0.csv\"\n";
   const std::string e2 = error_of((dir_ / "w2.toml").string());
   EXPECT_NE(e2.find("w2.toml:10: angle[1].from_bow_deg: angles must increase (0 after 30)"), std::string::npos) << e2;
   const std::string e3 = error_of(write("[turbulence]\nlength_scale_m = 4.0\nnx = 1000\n", good_rows()));

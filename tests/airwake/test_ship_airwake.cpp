@@ -122,7 +122,7 @@ TEST(ShipAirwake, TheTurbulenceIsTheBoxConvectedWithTheWindOverDeck) {
   const TurbulenceBox box(b);
   const Vec3 origin(-40.0, 0.0, -10.0);
   ShipAirwake f(t, &box, origin);
-  ShipFrame ship;  // heading north, at rest
+  ShipFrame ship;                    // heading north, at rest
   const Vec3 wind(-10.0, 0.0, 0.0);  // head wind over deck of 10 m/s: the air moves aft (-x)
   const Vec3 p_ship(-44.0, 2.0, -12.0);
   for (int i = 0; i < 50; ++i) f.update(ship, wind, 0.02);
@@ -170,7 +170,8 @@ TEST(ShipAirwake, AFixedPointSeesTheVonKarmanSpectrumInTime) {
   std::vector<std::vector<double>> series(points.size(), std::vector<double>(n));
   for (std::size_t i = 0; i < n; ++i) {
     f.update(ship, Vec3(-u_wod, 0, 0), dt);
-    for (std::size_t k = 0; k < points.size(); ++k) series[k][i] = -f.at(points[k]).turbulence_ned_mps.x();  // along the flow
+    for (std::size_t k = 0; k < points.size(); ++k)
+      series[k][i] = -f.at(points[k]).turbulence_ned_mps.x();  // along the flow
   }
   std::vector<double> psd(n / 2 + 1, 0.0);
   fftw_complex* out = fftw_alloc_complex(n / 2 + 1);
@@ -214,7 +215,8 @@ TEST(ShipAirwake, UpdateAndReadingAllocateNothing) {
   const TurbulenceBox box(small_box());
   ShipAirwake f(t, &box, Vec3(-40, 0, -10));
   std::array<Vec3, 24> p, out;
-  for (std::size_t i = 0; i < p.size(); ++i) p[i] = Vec3(100.0 + 0.5 * static_cast<double>(i), 160.0 + static_cast<double>(i), -10.0);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    p[i] = Vec3(100.0 + 0.5 * static_cast<double>(i), 160.0 + static_cast<double>(i), -10.0);
   std::uint64_t allocations = 0;
   {
     rt::alloc_counter::Scope scope;

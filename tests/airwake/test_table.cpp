@@ -108,7 +108,8 @@ TEST(AirwakeTable, AMirroredTableGivesThePortWindAsTheStarboardWindsMirrorImage)
 }
 
 TEST(AirwakeTable, AUniformTableLeavesTheFreeStreamToRounding) {
-  const Table t(test::make_table({0.0, 15.0, 30.0}, true, [](double a, double, double, double) { return test::free_cell(a); }));
+  const Table t(
+      test::make_table({0.0, 15.0, 30.0}, true, [](double a, double, double, double) { return test::free_cell(a); }));
   for (double a : {-30.0, -7.0, 0.0, 10.0, 22.0, 30.0}) {
     for (const Vec3& p : {Vec3(-40, 0, -10), Vec3(-21.1, -9.3, -5.2)}) {
       const Sample s = t.sample(t.at_angle(a * kDeg), p);

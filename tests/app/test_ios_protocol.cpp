@@ -65,7 +65,8 @@ TEST(IosProtocol, ASeaStateIsBalesHsAndTpAndTheDirectionIsLeftForTheService) {
   EXPECT_NEAR(s.tp_s, 12.4, 1e-9);
   EXPECT_TRUE(std::isnan(s.toward_deg)) << "unchanged: the service fills in the sea's direction now";
   EXPECT_EQ(s.fade_s, kSeaFadeS);
-  const auto g = std::get<cmd::Sea>(parsed(R"({"command":"sea","hs_m":2,"tp_s":8,"from_deg":90,"fade_s":20})").command.what);
+  const auto g =
+      std::get<cmd::Sea>(parsed(R"({"command":"sea","hs_m":2,"tp_s":8,"from_deg":90,"fade_s":20})").command.what);
   EXPECT_EQ(g.toward_deg, 90.0) << "where the waves come from, as given (the service turns it round)";
   EXPECT_EQ(g.fade_s, 20.0);
 }
@@ -85,14 +86,16 @@ TEST(IosProtocol, ARefusalNamesTheFieldItsUnitAndItsRange) {
   EXPECT_EQ(refused(R"({"command":"failure","failure":"engine","engine":1.5})"), "'engine' must be a whole number");
   EXPECT_NE(refused(R"({"command":"failure","failure":"rotor"})").find("unknown failure 'rotor'"), std::string::npos);
   EXPECT_NE(refused(R"({"command":"afcs","hover":true})").find("unknown AFCS mode 'hover'"), std::string::npos);
-  EXPECT_EQ(refused(R"({"command":"sea","sea_state":5,"hs_m":3})"), "give either 'sea_state' or 'hs_m' and 'tp_s', not both");
+  EXPECT_EQ(refused(R"({"command":"sea","sea_state":5,"hs_m":3})"),
+            "give either 'sea_state' or 'hs_m' and 'tp_s', not both");
   EXPECT_EQ(refused(R"({"command":"autopilot"})"), "'engaged' (true or false) is missing");
 }
 
 TEST(IosProtocol, ACommandsFieldsAreWhatTheEventLogShows) {
   tasks::IosCommand c;
   c.what = cmd::Fail{tasks::Failure::kInceptor, true, 3};
-  EXPECT_EQ(command_fields(c, nullptr), (nlohmann::json{{"failure", "inceptor"}, {"active", true}, {"axis", "pedals"}}));
+  EXPECT_EQ(command_fields(c, nullptr),
+            (nlohmann::json{{"failure", "inceptor"}, {"active", true}, {"axis", "pedals"}}));
   c.what = cmd::Afcs{tasks::kAfcsSas | tasks::kAfcsHeading};
   EXPECT_EQ(command_fields(c, nullptr), (nlohmann::json{{"modes", {"sas", "heading"}}}));
   c.what = cmd::Sea{5.0, 12.4, 30.0, 60.0};

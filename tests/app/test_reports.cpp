@@ -53,21 +53,26 @@ TEST(Reports, HistoryIsReadBackByColumnName) {
 TEST(Reports, TheColumnsDescriptionIsTheTable) {
   const nlohmann::json j = history_columns_json();
   ASSERT_EQ(j["columns"].size(), tasks::kHistoryColumnCount);
-  EXPECT_EQ(j["columns"][0], (nlohmann::json{{"name", "t_s"}, {"unit", "s"}, {"decimals", 4},
-                                             {"meaning", "simulated time at the end of the step"}}));
+  EXPECT_EQ(
+      j["columns"][0],
+      (nlohmann::json{
+          {"name", "t_s"}, {"unit", "s"}, {"decimals", 4}, {"meaning", "simulated time at the end of the step"}}));
   EXPECT_EQ(j["file"], "history.csv");
 }
 
 TEST(Reports, TheDebriefPageShowsTheResultTheCommandsTheEventsAndTheColumns) {
   const fs::path d = scratch("hsim-debrief");
   std::ofstream(d / "history.csv") << tasks::HistoryRow::csv_header() << "\n";
-  std::ofstream(d / "events.jsonl") << R"({"t_s":1.5,"source":"ios","event":"command","command":"freeze"})" << "\n"
+  std::ofstream(d / "events.jsonl") << R"({"t_s":1.5,"source":"ios","event":"command","command":"freeze"})"
+                                    << "\n"
                                     << "not json\n";
   const nlohmann::json summary = {
       {"scenario", "port-quarter-12kt <test>"},
       {"mission", {{"result", "landed"}, {"time_s", 61.25}, {"touchdown", {{"sink_mps", 0.8}}}}},
-      {"ios", {{"address", "127.0.0.1:8080"}, {"frozen_s", 4.0},
-               {"commands", {{{"seq", 1}, {"t_s", 1.5}, {"command", "freeze"}}}}}}};
+      {"ios",
+       {{"address", "127.0.0.1:8080"},
+        {"frozen_s", 4.0},
+        {"commands", {{{"seq", 1}, {"t_s", 1.5}, {"command", "freeze"}}}}}}};
   write_debrief_page(d.string(), summary);
   std::ifstream f(d / "index.html");
   const std::string h{std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};

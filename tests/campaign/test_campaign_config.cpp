@@ -93,11 +93,12 @@ TEST(CampaignSpec, UniformDrawIsUniform) {
 }
 
 TEST(CampaignSpec, GridIsTheCartesianProductFirstAxisSlowest) {
-  const std::string p = write_spec("grid", std::string(kHeader) +
-                                               "runs = 2\n"
-                                               "[[parameter]]\nkey = \"wind.from_deg\"\nfrom = 0\nto = 315\nstep = 45\n"
-                                               "[[parameter]]\nkey = \"mission.approach\"\nvalues = [\"stern\", \"port-quarter\"]\n"
-                                               "[[parameter]]\nkey = \"scenario.seed\"\nmin = 1\nmax = 1000\ninteger = true\n");
+  const std::string p =
+      write_spec("grid", std::string(kHeader) +
+                             "runs = 2\n"
+                             "[[parameter]]\nkey = \"wind.from_deg\"\nfrom = 0\nto = 315\nstep = 45\n"
+                             "[[parameter]]\nkey = \"mission.approach\"\nvalues = [\"stern\", \"port-quarter\"]\n"
+                             "[[parameter]]\nkey = \"scenario.seed\"\nmin = 1\nmax = 1000\ninteger = true\n");
   const CampaignSpec s = load_campaign(p);
   ASSERT_EQ(s.parameters[0].values.size(), 8U);  // 0, 45, ..., 315 inclusive
   EXPECT_EQ(s.parameters[0].values.back(), "315");
@@ -105,7 +106,7 @@ TEST(CampaignSpec, GridIsTheCartesianProductFirstAxisSlowest) {
   ASSERT_EQ(runs.size(), 8U * 2U * 2U);
   EXPECT_EQ(runs[0].params[0].second, "0");
   EXPECT_EQ(runs[0].params[1].second, "\"stern\"");
-  EXPECT_EQ(runs[1].params[1].second, "\"stern\"");        // runs = 2 per point
+  EXPECT_EQ(runs[1].params[1].second, "\"stern\"");  // runs = 2 per point
   EXPECT_EQ(runs[2].params[1].second, "\"port-quarter\"");
   EXPECT_EQ(runs[4].params[0].second, "45");
   EXPECT_NE(runs[0].params[2].second, runs[1].params[2].second);  // drawn per run
@@ -140,10 +141,13 @@ TEST(CampaignSpec, ErrorsNameFileLineAndKey) {
   m = message("badvalue", std::string(kHeader) + "[[parameter]]\nkey = \"sea.sea_state\"\nvalues = [5, 42]\n");
   EXPECT_NE(m.find("sea.sea_state=42"), std::string::npos) << m;
   // Two ways of giving one parameter.
-  m = message("both", std::string(kHeader) + "[[parameter]]\nkey = \"wind.speed_kt\"\nvalues = [1]\nmin = 0\nmax = 3\n");
+  m = message("both",
+              std::string(kHeader) + "[[parameter]]\nkey = \"wind.speed_kt\"\nvalues = [1]\nmin = 0\nmax = 3\n");
   EXPECT_NE(m.find("exactly one of"), std::string::npos) << m;
   // A map over something that is not varied.
-  m = message("map", std::string(kHeader) + "[[parameter]]\nkey = \"wind.speed_kt\"\nvalues = [1]\n[map]\nangle = \"wind.from_deg\"\nradius = \"wind.speed_kt\"\n");
+  m = message("map", std::string(kHeader) +
+                         "[[parameter]]\nkey = \"wind.speed_kt\"\nvalues = [1]\n[map]\nangle = "
+                         "\"wind.from_deg\"\nradius = \"wind.speed_kt\"\n");
   EXPECT_NE(m.find("map.angle"), std::string::npos) << m;
   // A missing scenario.
   m = message("noscenario", "[campaign]\nname = \"t\"\nscenario = \"scenarios/nope.toml\"\n");

@@ -9,7 +9,7 @@ TEST(ExecutiveConfig, RotorTickIsTwoPointSixMilliseconds) {
 
 TEST(ExecutiveConfig, DefaultFilesLoad) {
   const auto cfg = hsim::config::load_executive_config(hsim::config::default_executive_path(),
-                                                      hsim::config::default_aircraft_path());
+                                                       hsim::config::default_aircraft_path());
   EXPECT_EQ(cfg.n_dt, 110);
   EXPECT_DOUBLE_EQ(cfg.omega_nominal_radps, 21.98);
   EXPECT_NEAR(static_cast<double>(cfg.tick_ns()) * 1e-6, 2.600, 0.0015);

@@ -25,7 +25,8 @@ TEST(ScenarioConfig, ErrorsNameFileLineAndKey) {
     hsim::config::load_scenario(path.string());
     FAIL() << "accepted a bad approach";
   } catch (const hsim::config::ConfigError& e) {
-    EXPECT_EQ(std::string(e.what()), path.string() + ":4: mission.approach: must be one of stern, port-quarter (got \"starboard\")");
+    EXPECT_EQ(std::string(e.what()),
+              path.string() + ":4: mission.approach: must be one of stern, port-quarter (got \"starboard\")");
   }
   std::ofstream(path) << "[scenario]\nname = \"x\"\n[ship]\nspeed_knots = 12\n";
   EXPECT_THROW(hsim::config::load_scenario(path.string()), hsim::config::ConfigError);
@@ -34,8 +35,8 @@ TEST(ScenarioConfig, ErrorsNameFileLineAndKey) {
 
 TEST(ScenarioConfig, CommandLineOverridesAreValidatedLikeTheFile) {
   const std::string path = hsim::config::default_scenario_path();
-  const auto c = hsim::config::load_scenario(path, {"ship.speed_kt=0", "mission.approach=stern", "scenario.seed=42",
-                                                    "wind.speed_kt=15.5"});
+  const auto c = hsim::config::load_scenario(
+      path, {"ship.speed_kt=0", "mission.approach=stern", "scenario.seed=42", "wind.speed_kt=15.5"});
   EXPECT_DOUBLE_EQ(c.ship_speed_kt, 0.0);
   EXPECT_EQ(c.approach, "stern");
   EXPECT_EQ(c.seed, 42u);
@@ -60,7 +61,7 @@ TEST(ScenarioConfig, PlaceAndTimeOfDay) {
   EXPECT_EQ(hsim::config::format_utc(c.place_utc_s), "2026-06-21T08:00:00Z");
   EXPECT_EQ(hsim::config::format_utc(1782028812.5), "2026-06-21T08:00:12.5Z");
   EXPECT_EQ(hsim::config::format_utc(hsim::config::kDefaultUtcS), "2000-01-01T12:00:00Z");
-  EXPECT_EQ(hsim::config::format_utc(951782400.0), "2000-02-29T00:00:00Z");  // a leap day
+  EXPECT_EQ(hsim::config::format_utc(951782400.0), "2000-02-29T00:00:00Z");         // a leap day
   EXPECT_EQ(hsim::config::format_utc(1782028812.9999997), "2026-06-21T08:00:13Z");  // rounds to the microsecond
   EXPECT_EQ(hsim::config::format_utc(-0.5), "1969-12-31T23:59:59.5Z");
   // --set takes a TOML date-time like the file, offsets included.
@@ -72,7 +73,8 @@ TEST(ScenarioConfig, PlaceAndTimeOfDay) {
     hsim::config::load_scenario(hsim::config::default_scenario_path(), {"place.utc=2026-06-21"});
     FAIL() << "accepted a date without a time";
   } catch (const hsim::config::ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("place.utc: must be a TOML date-time with a UTC offset"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("place.utc: must be a TOML date-time with a UTC offset"), std::string::npos)
+        << e.what();
   }
 }
 }  // namespace

@@ -37,7 +37,8 @@ TEST(TomlReader, MissingKeyAndWrongType) {
 }
 
 TEST(TomlReader, UnknownKeyIsAnError) {
-  const auto msg = error_of("[a]\nx = 1\nradius_mm = 2\n", [](const Document& d) { d.root().section("a").number("x"); });
+  const auto msg =
+      error_of("[a]\nx = 1\nradius_mm = 2\n", [](const Document& d) { d.root().section("a").number("x"); });
   EXPECT_EQ(msg, "test.toml:3: a.radius_mm: unknown key (misspelt, or not used by this file kind)");
 }
 
@@ -51,16 +52,19 @@ TEST(TomlReader, WhatTheFuzzerFoundIsAnErrorWithItsLine) {
   // asserts or reaches an unreachable point in its debug/clang builds; in
   // hsim's build each is a ConfigError naming the file and line.
   const auto none = [](const Document&) {};
-  EXPECT_EQ(error_of(std::string("[a]\nx = 1\n\0\n", 12), none), "test.toml:3: contains a NUL byte (a TOML file is UTF-8 text)");
+  EXPECT_EQ(error_of(std::string("[a]\nx = 1\n\0\n", 12), none),
+            "test.toml:3: contains a NUL byte (a TOML file is UTF-8 text)");
   EXPECT_EQ(error_of("[a]\n[# b]\n", none).rfind("test.toml:2: ", 0), 0u) << error_of("[a]\n[# b]\n", none);
   EXPECT_EQ(error_of("[a]\nx = 1 \xc3\xa9\n", none).rfind("test.toml:2: ", 0), 0u);  // U+00E9 between tokens
   EXPECT_EQ(error_of("\xc3\xa9[a]\n", none).rfind("test.toml:1: ", 0), 0u);
-  EXPECT_EQ(error_of("\xef\xbb\xbf[a]\nx = 1\n", [](const Document& d) { (void)d.root().section("a").number("x"); }), "")
+  EXPECT_EQ(error_of("\xef\xbb\xbf[a]\nx = 1\n", [](const Document& d) { (void)d.root().section("a").number("x"); }),
+            "")
       << "a UTF-8 byte-order mark is allowed";
 }
 
 TEST(TomlReader, ArraysAndChoices) {
-  Document d = Document::from_string("[g]\npos_m = [1.0, 2, 3.5]\nmode = \"b\"\n[[leg]]\nk = 1\n[[leg]]\nk = 2\n", "t.toml");
+  Document d =
+      Document::from_string("[g]\npos_m = [1.0, 2, 3.5]\nmode = \"b\"\n[[leg]]\nk = 1\n[[leg]]\nk = 2\n", "t.toml");
   auto g = d.root().section("g");
   EXPECT_EQ(g.numbers("pos_m", 3, 3), (std::vector<double>{1.0, 2.0, 3.5}));
   EXPECT_EQ(g.choice("mode", {"a", "b"}, "a"), "b");

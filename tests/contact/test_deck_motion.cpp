@@ -22,9 +22,9 @@ struct MovingDeck {
   double period_s = 10.0;
   double ramp_s = 10.0;
   double arm_m = 10.0;
-  double static_roll_rad = 0.0;   // constant part of the roll angle
-  double roll_rate_radps = 0.0;   // linear roll ramp (tilt test)
-  double pitch_rad = 0.0;         // constant pitch (rolling test)
+  double static_roll_rad = 0.0;  // constant part of the roll angle
+  double roll_rate_radps = 0.0;  // linear roll ramp (tilt test)
+  double pitch_rad = 0.0;        // constant pitch (rolling test)
 
   common::DeckState at(double t) const {
     const double w = 2.0 * kPi / period_s;
@@ -147,7 +147,8 @@ TEST(ContactDeckMotion, SlidesWhenTiltExceedsFrictionCone) {
     const common::DeckState d = deck.at(t);
     p.step(d);
     const double phi = deck.roll_rate_radps * t;
-    const Vec3 v_rel = d.q_world_deck.conjugate() * (p.body.s.velocity_ned_mps - d.velocity_at(p.body.s.position_ned_m));
+    const Vec3 v_rel =
+        d.q_world_deck.conjugate() * (p.body.s.velocity_ned_mps - d.velocity_at(p.body.s.position_ned_m));
     if (phi < phi_cone - 3.0 * kPi / 180.0) {
       const Vec3 c = p.cg_in_deck(d);
       drift_before_m = std::max(drift_before_m, std::abs(c.y() - start.y()));
@@ -175,7 +176,7 @@ TEST(ContactDeckMotion, RollsAlongWheelsButNotAcross) {
   {
     MovingDeck deck;
     deck.pitch_rad = -theta;  // nose down
-    Parked p(deck);  // settled with the brakes on: held
+    Parked p(deck);           // settled with the brakes on: held
     const common::DeckState d = deck.at(0.0);
     const Vec3 start = p.cg_in_deck(d);
     p.state.brakes_on = false;

@@ -61,8 +61,10 @@ TEST(ContactEdges, AsymmetricTouchdownRollMomentMatchesHandCalculation) {
   for (int k = 0; k < 2000; ++k) {
     const ContactResult r = model.evaluate(st, b.s, still_deck(), Surface{}, kDt);
     if (r.legs[0].in_contact || r.legs[1].in_contact) break;
-    if (std::abs(r.moment_body_Nm.x()) >= std::abs(peak_roll_Nm)) peak_roll_Nm = r.moment_body_Nm.x();
-    else if (r.legs[2].in_contact) past_peak = true;
+    if (std::abs(r.moment_body_Nm.x()) >= std::abs(peak_roll_Nm))
+      peak_roll_Nm = r.moment_body_Nm.x();
+    else if (r.legs[2].in_contact)
+      past_peak = true;
     // Moment = sum of r x F of the per-leg forces, in body axes.
     Vec3 m_sum = Vec3::Zero();
     for (std::size_t i = 0; i < 3; ++i) {

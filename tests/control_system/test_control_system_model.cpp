@@ -39,7 +39,8 @@ TEST(Actuator, StepResponseIsTheClosedForm) {
     for (int k = 1; k <= 400; ++k) {
       const double x = a.step(1.0);
       const double t = k * kDt;
-      const double exact = 1.0 - std::exp(-zeta * wn * t) * (std::cos(wd * t) + zeta / std::sqrt(1.0 - zeta * zeta) * std::sin(wd * t));
+      const double exact =
+          1.0 - std::exp(-zeta * wn * t) * (std::cos(wd * t) + zeta / std::sqrt(1.0 - zeta * zeta) * std::sin(wd * t));
       worst = std::max(worst, std::abs(x - exact));
     }
     EXPECT_LT(worst, 1e-12) << "zeta " << zeta;

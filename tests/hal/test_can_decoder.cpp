@@ -69,15 +69,15 @@ TEST(CanDeviceDecoder, DefaultBindingsSignsAndRanges) {
   CanDeviceDecoder dec(cas_device());
   SourceOutput out;
   SourceCounters c;
-  dec.handle(make_canaerospace_float(400, 1, 0, 0.25f), out, c);   // pitch, aft positive
-  dec.handle(make_canaerospace_float(401, 1, 0, -0.5f), out, c);   // roll
-  dec.handle(make_canaerospace_float(403, 1, 0, 0.75f), out, c);   // yaw, right positive
-  dec.handle(make_canaerospace_float(404, 1, 0, 0.0f), out, c);    // collective, up positive
-  EXPECT_FLOAT_EQ(out.axes[0].value, -0.25f);  // cyclic_x forward-positive: aft 0.25 -> -0.25
+  dec.handle(make_canaerospace_float(400, 1, 0, 0.25f), out, c);  // pitch, aft positive
+  dec.handle(make_canaerospace_float(401, 1, 0, -0.5f), out, c);  // roll
+  dec.handle(make_canaerospace_float(403, 1, 0, 0.75f), out, c);  // yaw, right positive
+  dec.handle(make_canaerospace_float(404, 1, 0, 0.0f), out, c);   // collective, up positive
+  EXPECT_FLOAT_EQ(out.axes[0].value, -0.25f);                     // cyclic_x forward-positive: aft 0.25 -> -0.25
   EXPECT_FLOAT_EQ(out.axes[1].value, -0.5f);
   EXPECT_FLOAT_EQ(out.axes[3].value, 0.75f);
-  EXPECT_FLOAT_EQ(out.axes[2].value, 0.5f);    // collective -1..+1 -> 0..1: 0 -> 0.5
-  EXPECT_DOUBLE_EQ(out.axes[0].raw, 0.25);     // the uncalibrated value, for `hsim calibrate`
+  EXPECT_FLOAT_EQ(out.axes[2].value, 0.5f);  // collective -1..+1 -> 0..1: 0 -> 0.5
+  EXPECT_DOUBLE_EQ(out.axes[0].raw, 0.25);   // the uncalibrated value, for `hsim calibrate`
   EXPECT_EQ(c.accepted, 4U);
   EXPECT_EQ(c.rejected(), 0U);
 }
@@ -259,15 +259,16 @@ TEST(Candump, RejectsMalformedLines) {
   CanFrame f;
   for (const char* bad : {"", "vcan0 123#00", "(1.0) vcan0 1234#00", "(1.0) vcan0 123#0", "(1.0) vcan0 123#GG",
                           "(1.0) vcan0 123#000000000000000000", "(1.0) vcan0 800#00", "(x.0) vcan0 123#00",
-                          "(1.0) vcan0 123##1" "000000000000000000"}) {
+                          "(1.0) vcan0 123##1"
+                          "000000000000000000"}) {
     EXPECT_FALSE(parse_candump_line(bad, f)) << bad;
   }
 }
 
 TEST(Candump, FormatRoundTrips) {
-  for (const char* line : {"(1436509052.249713) vcan0 044#2A366C2BBA", "(12.000100) can0 1ABCDEF0#00FF",
-                           "(3.000000) can0 123#R", "(3.000000) can0 123#R4",
-                           "(3.000000) can0 123##10011223344556677"}) {
+  for (const char* line :
+       {"(1436509052.249713) vcan0 044#2A366C2BBA", "(12.000100) can0 1ABCDEF0#00FF", "(3.000000) can0 123#R",
+        "(3.000000) can0 123#R4", "(3.000000) can0 123##10011223344556677"}) {
     CanFrame f;
     std::string iface;
     ASSERT_TRUE(parse_candump_line(line, f, &iface)) << line;

@@ -129,8 +129,8 @@ TEST(HidReportMapper, MapsBindingsAndRejectsBadReports) {
   SourceCounters c;
   m.handle(r, sizeof r, 1000, out, c);
   EXPECT_EQ(c.accepted, 1U);
-  EXPECT_FLOAT_EQ(out.axes[0].value, 1.0f);   // Y = 0 (full forward, inverted) -> +1
-  EXPECT_FLOAT_EQ(out.axes[2].value, 1.0f);   // throttle 4095 of 0..4095
+  EXPECT_FLOAT_EQ(out.axes[0].value, 1.0f);  // Y = 0 (full forward, inverted) -> +1
+  EXPECT_FLOAT_EQ(out.axes[2].value, 1.0f);  // throttle 4095 of 0..4095
   EXPECT_TRUE((out.buttons & button_bit(Button::kAfcsDisengage)) != 0);
   SourceOutput o2;
   m.handle(r, sizeof r - 1, 2000, o2, c);

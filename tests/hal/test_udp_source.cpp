@@ -85,14 +85,14 @@ TEST(UdpSource, LoopbackPeersSequenceAndRejection) {
   UdpInceptorDatagram evil = m;
   evil.sequence = 11;
   evil.axes[0] = -1.0f;
-  send_to(stranger, port, evil);          // wrong peer
+  send_to(stranger, port, evil);  // wrong peer
   m.sequence = 10;
-  send_to(good, port, m);                 // duplicate sequence
+  send_to(good, port, m);  // duplicate sequence
   UdpInceptorDatagram nan = m;
   nan.sequence = 12;
   nan.axes[1] = std::numeric_limits<float>::infinity();
-  send_to(good, port, nan);               // non-finite
-  m.sequence = 15;                        // 11..14 lost
+  send_to(good, port, nan);  // non-finite
+  m.sequence = 15;           // 11..14 lost
   m.axes[0] = 0.0f;
   send_to(good, port, m);
   ASSERT_TRUE(wait_for(io.latest(), [](const InceptorSample& x) { return x.axis(Axis::kCyclicX).value == 0.0f; }));

@@ -59,7 +59,8 @@ TEST(AircraftConfig, DefaultFilesLoadAndValidate) {
   EXPECT_NEAR(u.main_rotor.hinge_offset_m / u.main_rotor.radius_m, 0.0466, 1e-3);  // TM-85890
   EXPECT_NEAR(u.main_rotor.blade_count * u.main_rotor.chord_m / (3.14159265 * u.main_rotor.radius_m), 0.0821, 5e-4);
   // Lock number with GenHel's slope 5.73: 8.19 (TM-85890), within 1 %.
-  const double gamma = 1.225 * 5.73 * u.main_rotor.chord_m * std::pow(u.main_rotor.radius_m, 4) / u.main_rotor.blade_flap_inertia_kgm2;
+  const double gamma =
+      1.225 * 5.73 * u.main_rotor.chord_m * std::pow(u.main_rotor.radius_m, 4) / u.main_rotor.blade_flap_inertia_kgm2;
   EXPECT_NEAR(gamma, 8.19, 0.08);
 }
 
@@ -69,13 +70,16 @@ TEST(AircraftConfig, ErrorsNameFileLineAndKey) {
   const std::string e2 = load_modified("", "", "\n[engines2]\nfoo = 1\n");
   EXPECT_NE(e2.find("engines2"), std::string::npos) << e2;
   EXPECT_NE(e2.find("unknown key"), std::string::npos) << e2;
-  const std::string e3 = load_modified("tip_loss_factor = 0.97         # Wheatley", "tip_loss_fcator = 0.97         # Wheatley");
+  const std::string e3 =
+      load_modified("tip_loss_factor = 0.97         # Wheatley", "tip_loss_fcator = 0.97         # Wheatley");
   EXPECT_NE(e3.find("main_rotor.tip_loss_fcator: unknown key"), std::string::npos) << e3;
 }
 
 TEST(AircraftConfig, PhysicallyInconsistentValuesAreRefusedWithTheReason) {
   const std::string cutout = load_modified("root_cutout_m = 1.86", "root_cutout_m = 9.5");
-  EXPECT_NE(cutout.find("main_rotor.root_cutout_m: root cutout must lie between the hinge and the tip"), std::string::npos) << cutout;
+  EXPECT_NE(cutout.find("main_rotor.root_cutout_m: root cutout must lie between the hinge and the tip"),
+            std::string::npos)
+      << cutout;
   EXPECT_TRUE(std::regex_search(cutout, std::regex(R"(:\d+: main_rotor\.root_cutout_m)"))) << cutout;
   const std::string inertia = load_modified("ixx_kgm2 = 19900.0", "ixx_kgm2 = 0.0");
   EXPECT_NE(inertia.find("fuselage.ixx_kgm2"), std::string::npos) << inertia;
@@ -92,7 +96,8 @@ TEST(AircraftConfig, PhysicallyInconsistentValuesAreRefusedWithTheReason) {
 TEST(AircraftConfig, LandingGearTablesMayCarryContactModelKeys) {
   // Stiffness, friction etc. belong to the contact model's reader; the
   // aircraft reader reads name and position only and must not reject them.
-  const std::string ok = load_modified("name = \"nose\"", "name = \"nose\"\nstiffness_Npm = 4.0e5\nfriction_coefficient = 0.6");
+  const std::string ok =
+      load_modified("name = \"nose\"", "name = \"nose\"\nstiffness_Npm = 4.0e5\nfriction_coefficient = 0.6");
   EXPECT_EQ(ok, "");
 }
 
@@ -121,7 +126,8 @@ std::string control_system_error(const std::string& from, const std::string& to,
 }
 
 bool names_line_and_key(const std::string& e, const std::string& key) {
-  return std::regex_search(e, std::regex("aircraft_cs_test\\.toml:[1-9][0-9]*: " + std::regex_replace(key, std::regex(R"([.\[\]])"), R"(\$&)") + ": "));
+  return std::regex_search(e, std::regex("aircraft_cs_test\\.toml:[1-9][0-9]*: " +
+                                         std::regex_replace(key, std::regex(R"([.\[\]])"), R"(\$&)") + ": "));
 }
 
 TEST(AircraftConfig, TheControlSystemIsReadWithItsUnitsAndItsDelaysInWholeTicks) {

@@ -22,7 +22,7 @@ Params test_rotor(double e_over_r) {
   Params p = test::aw101();
   MainRotor& m = p.main_rotor;
   m.hinge_offset_m = e_over_r * m.radius_m;
-  m.root_cutout_m = m.hinge_offset_m;   // lift from the hinge out, as the closed forms assume
+  m.root_cutout_m = m.hinge_offset_m;  // lift from the hinge out, as the closed forms assume
   m.tip_loss_factor = 1.0;
   m.induced_power_factor = 1.0;
   m.drag_increment = 0.0;

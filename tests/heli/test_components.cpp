@@ -69,8 +69,7 @@ TEST(TailRotorComponent, HoverThrustIsBaileysWithMomentumInflow) {
   const double omega_r = p.speed_ratio * in.main_rotor_speed_radps * p.radius_m;
   const double norm = kRho * kPi * p.radius_m * p.radius_m * omega_r * omega_r;
   EXPECT_NEAR(l.thrust_N, ct * norm, 1e-6 * ct * norm);
-  EXPECT_NEAR(l.power_W, (ct * nu + p.solidity * p.profile_drag_coefficient / 8.0) * norm * omega_r,
-              1e-6 * l.power_W);
+  EXPECT_NEAR(l.power_W, (ct * nu + p.solidity * p.profile_drag_coefficient / 8.0) * norm * omega_r, 1e-6 * l.power_W);
   EXPECT_NEAR(l.torque_Nm, l.power_W / (p.speed_ratio * in.main_rotor_speed_radps), 1e-9 * l.torque_Nm);
   EXPECT_NEAR(l.inflow_rate, 0.0, 1e-9);
   // Thrust to the right (+y) for a counter-clockwise main rotor.
@@ -149,7 +148,7 @@ TEST(EnginesComponent, EachEngineIsLimitedByItsPowerAndTheIntegratorHoldsWhileSa
   ASSERT_GT(o.governor_command_Nm / 3.0, q_max);
   EXPECT_NEAR(o.torque_rate_Nmps[0], q_max / p.time_constant_s, 1e-6);
   EXPECT_EQ(o.governor_integral_rate, 0.0);  // anti-windup
-  in.failed = 0b111;                          // autorotation: nothing works, nothing winds up
+  in.failed = 0b111;                         // autorotation: nothing works, nothing winds up
   const EngineOutput none = engines(p, in);
   EXPECT_EQ(none.governor_integral_rate, 0.0);
   EXPECT_EQ(none.torque_rate_Nmps[0], 0.0);
@@ -279,9 +278,9 @@ TEST(MainRotorComponent, HoverThrustIsBladeElementMomentumTheorysForAnUntwistedB
   // inflow lambda, rigid blades (no flap): C_T = sigma a / 2 (theta / 3
   // (1 - x0^3) - lambda / 2 (1 - x0^2)) (Johnson, Helicopter Theory, 2.4;
   // Leishman 3.3, with the root cutout), a the section's slope over the
-  // attached range, 0.4316 at 4.04 deg (Ladson, NASA TM-4074: 0.107 per deg). At 10 deg and lambda 0.04 every element is attached (-1 to 7.7 deg),
-  // where the small-angle theory holds; 24 midpoint stations, the exact
-  // inflow angle and the tabulated section with its drag: within 2 %.
+  // attached range, 0.4316 at 4.04 deg (Ladson, NASA TM-4074: 0.107 per deg). At 10 deg and lambda 0.04 every element
+  // is attached (-1 to 7.7 deg), where the small-angle theory holds; 24 midpoint stations, the exact inflow angle and
+  // the tabulated section with its drag: within 2 %.
   MainRotor m = bemt_rotor();
   const double x0 = 0.2;
   m.root_cutout_m = x0 * m.radius_m;

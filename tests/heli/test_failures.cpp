@@ -70,9 +70,10 @@ TEST(Failures, AFailedEngineRunsDownWithItsTimeConstantAndTheOthersShareTheDeman
   EXPECT_EQ(end.rotor.engine_torque_Nm[1], end.rotor.engine_torque_Nm[2]) << "the working engines share equally";
   const double total0 = r.states[0].rotor.engine_torque_Nm[0] + 2 * r.states[0].rotor.engine_torque_Nm[1];
   const double total1 = end.rotor.engine_torque_Nm[0] + 2 * end.rotor.engine_torque_Nm[1];
-  std::printf("one engine out at 80 kt: engines 2+3 %.0f -> %.0f kNm, total %.0f -> %.0f kNm, rotor %.2f -> %.2f rad/s\n",
-              2 * r.states[0].rotor.engine_torque_Nm[1] / 1e3, 2 * end.rotor.engine_torque_Nm[1] / 1e3, total0 / 1e3,
-              total1 / 1e3, r.states[0].rotor.speed_radps, end.rotor.speed_radps);
+  std::printf(
+      "one engine out at 80 kt: engines 2+3 %.0f -> %.0f kNm, total %.0f -> %.0f kNm, rotor %.2f -> %.2f rad/s\n",
+      2 * r.states[0].rotor.engine_torque_Nm[1] / 1e3, 2 * end.rotor.engine_torque_Nm[1] / 1e3, total0 / 1e3,
+      total1 / 1e3, r.states[0].rotor.speed_radps, end.rotor.speed_radps);
   EXPECT_GT(end.rotor.engine_torque_Nm[1], 1.4 * r.states[0].rotor.engine_torque_Nm[1]) << "they pick up the share";
   EXPECT_GT(end.rotor.speed_radps, 0.97 * p.main_rotor.omega_nominal_radps)
       << "two engines hold the rotor speed at 80 kt (the power bucket)";

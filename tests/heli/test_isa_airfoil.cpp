@@ -16,17 +16,17 @@ TEST(Isa, SeaLevelAndTropopause) {
   EXPECT_NEAR(sl.speed_of_sound_mps, 340.294, 1e-2);
   const auto t11 = hsim::atmosphere::isa(11000.0);
   EXPECT_NEAR(t11.temperature_K, 216.65, 1e-6);
-  EXPECT_NEAR(t11.pressure_Pa, 22632.0, 2.0);        // 22,632.06 Pa
+  EXPECT_NEAR(t11.pressure_Pa, 22632.0, 2.0);  // 22,632.06 Pa
   EXPECT_NEAR(t11.density_kgpm3, 0.36392, 1e-4);
-  const auto f3000 = hsim::atmosphere::isa(914.4);   // 3,000 ft: 1.1209 kg/m^3
+  const auto f3000 = hsim::atmosphere::isa(914.4);  // 3,000 ft: 1.1209 kg/m^3
   EXPECT_NEAR(f3000.density_kgpm3, 1.1209, 5e-4);
 }
 
 TEST(Naca0012, SymmetryAndWrapping) {
   using hsim::heli::naca0012;
   for (double a = -180.0; a <= 180.0; a += 7.5) {
-    EXPECT_NEAR(naca0012(a * kDeg).lift, -naca0012(-a * kDeg).lift, 1e-12) << a;   // odd
-    EXPECT_NEAR(naca0012(a * kDeg).drag, naca0012(-a * kDeg).drag, 1e-12) << a;    // even
+    EXPECT_NEAR(naca0012(a * kDeg).lift, -naca0012(-a * kDeg).lift, 1e-12) << a;  // odd
+    EXPECT_NEAR(naca0012(a * kDeg).drag, naca0012(-a * kDeg).drag, 1e-12) << a;   // even
   }
   EXPECT_NEAR(naca0012(370.0 * kDeg).lift, naca0012(10.0 * kDeg).lift, 1e-9);
   EXPECT_NEAR(naca0012(-350.0 * kDeg).drag, naca0012(10.0 * kDeg).drag, 1e-9);

@@ -130,7 +130,7 @@ TEST(Doublets, OnAxisResponsesHaveTheRightSigns) {
   spec.axis = Axis::lateral;
   d = fly_doublet(aw101_model(), r, t, spec);
   ASSERT_EQ(d.status, Status::ok);
-  EXPECT_GT(first_peak(d, 0, 0.5, 1.5), 0.02);   // p > 0: right roll
+  EXPECT_GT(first_peak(d, 0, 0.5, 1.5), 0.02);  // p > 0: right roll
   spec.axis = Axis::pedal;
   d = fly_doublet(aw101_model(), r, t, spec);
   ASSERT_EQ(d.status, Status::ok);
@@ -141,7 +141,7 @@ TEST(Doublets, OnAxisResponsesHaveTheRightSigns) {
   double climb_max = -1e9;
   for (const Sample& s : d.samples)
     if (s.time_s > 0.5 && s.time_s < 1.5) climb_max = std::max(climb_max, s.climb_mps);
-  EXPECT_GT(climb_max, 0.5);                      // climbs
+  EXPECT_GT(climb_max, 0.5);  // climbs
   // No numerical instability: all doublets end with bounded rates.
   for (Axis a : {Axis::longitudinal, Axis::lateral, Axis::collective, Axis::pedal}) {
     spec.axis = a;

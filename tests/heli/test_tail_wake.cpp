@@ -44,8 +44,8 @@ TEST(TailWake, InHoverADiscCentreTailSeesTheVortexCylindersDownwash) {
   // In a hover trim the tip-path plane is level (its thrust holds the
   // weight): s is the tail's depth below the hub in the world (the body
   // pitches nose up 3.8 deg, so more than the 2 m in body axes).
-  const Vec3 d_world = a.trim.state.body.q_world_body *
-                       (p.horizontal_stabilizer.position_body_m - p.main_rotor.hub_position_body_m);
+  const Vec3 d_world =
+      a.trim.state.body.q_world_body * (p.horizontal_stabilizer.position_body_m - p.main_rotor.hub_position_body_m);
   const double s = d_world.z();
   EXPECT_GT(s, 2.1);
   EXPECT_DOUBLE_EQ(a.out.stabilizer_in_wake, 1.0);

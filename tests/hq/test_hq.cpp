@@ -141,7 +141,8 @@ TEST(FrequencyResponse, RecoversASecondOrderSystemWithDelayAndItsAds33Figures) {
   } else {
     EXPECT_TRUE(std::isnan(m.bandwidth_gain_radps));
   }
-  EXPECT_NEAR(m.bandwidth_radps, std::isnan(m.bandwidth_gain_radps) ? wbw_phase : std::min(wbw_phase, m.bandwidth_gain_radps),
+  EXPECT_NEAR(m.bandwidth_radps,
+              std::isnan(m.bandwidth_gain_radps) ? wbw_phase : std::min(wbw_phase, m.bandwidth_gain_radps),
               0.02 * wbw_phase);
   // And the delay itself: the phase beyond the delay-free system's is w tau.
   Known no_delay = eff;

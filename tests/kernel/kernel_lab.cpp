@@ -128,8 +128,8 @@ TEST(CanLab, CanAerospaceAndGenericFramesDecodeToTheExpectedSample) {
   std::printf("%s\n%s\n", io->source(0).describe().c_str(), io->source(1).describe().c_str());
   const int tx = can_tx();
   const rt::Nanos t_send = rt::monotonic_now();
-  send(tx, make_canaerospace_float(400, 5, 1, 0.5f));    // pitch aft 0.5 -> cyclic_x -0.5
-  send(tx, make_canaerospace_float(401, 5, 1, -0.25f));  // roll
+  send(tx, make_canaerospace_float(400, 5, 1, 0.5f));       // pitch aft 0.5 -> cyclic_x -0.5
+  send(tx, make_canaerospace_float(401, 5, 1, -0.25f));     // roll
   send(tx, make_canaerospace_short2(403, 5, 1, 16384, 0));  // yaw SHORT2
   CanFrame pdo;
   pdo.len = 3;
@@ -160,7 +160,8 @@ TEST(CanLab, CanAerospaceAndGenericFramesDecodeToTheExpectedSample) {
   bad.data[1] = 3;
   send(tx, bad);
   send(tx, make_canaerospace_float(401, 5, 9, 0.1f));  // codes 2..8 missing
-  ASSERT_TRUE(wait_for(*io, [](const InceptorSample& x) { return std::fabs(x.axis(Axis::kCyclicY).value - 0.1f) < 1e-6f; }));
+  ASSERT_TRUE(
+      wait_for(*io, [](const InceptorSample& x) { return std::fabs(x.axis(Axis::kCyclicY).value - 0.1f) < 1e-6f; }));
   InceptorCounters c;
   io->counters().read(c);
   EXPECT_EQ(c.devices[0].rejected_peer, 1U);
@@ -274,7 +275,8 @@ TEST(CanLab, ErrorFramesDriveTheBusState) {
   send(tx, e);
   send(tx, make_canaerospace_float(401, 5, 2, 0.3f));
   ASSERT_TRUE(wait_for(*io, [](const InceptorSample& s) {
-    return (s.status & (kStatusBusOff | kStatusBusWarning)) == 0 && std::fabs(s.axis(Axis::kCyclicY).value - 0.3f) < 1e-6f;
+    return (s.status & (kStatusBusOff | kStatusBusWarning)) == 0 &&
+           std::fabs(s.axis(Axis::kCyclicY).value - 0.3f) < 1e-6f;
   }));
   InceptorCounters c;
   io->counters().read(c);
@@ -315,7 +317,8 @@ TEST(CanLab, FloodIsRejectedAndCountedWithoutStarvingTheThread) {
   // After the flood the next good frame still gets through promptly.
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   send(tx, make_canaerospace_float(401, 5, 77, -0.77f));
-  ASSERT_TRUE(wait_for(*io, [](const InceptorSample& s) { return std::fabs(s.axis(Axis::kCyclicY).value + 0.77f) < 1e-6f; }));
+  ASSERT_TRUE(
+      wait_for(*io, [](const InceptorSample& s) { return std::fabs(s.axis(Axis::kCyclicY).value + 0.77f) < 1e-6f; }));
   InceptorCounters c;
   io->counters().read(c);
   const SourceCounters& d = c.devices[0];
@@ -454,8 +457,11 @@ TEST(HidLab, UhidJoystickAppearsAsHidrawAndEvdevAndBothReadTheSameAxes) {
     int rz;
     std::uint16_t thr;
     bool trigger;
-  } steps[] = {{0, -1024, 0, true},    {65535, 1023, 4095, false}, {16384, -300, 1000, true},
-               {16385, -299, 1001, true}, {40000, 0, 2048, false}};  // one-count moves: no fuzz filter
+  } steps[] = {{0, -1024, 0, true},
+               {65535, 1023, 4095, false},
+               {16384, -300, 1000, true},
+               {16385, -299, 1001, true},
+               {40000, 0, 2048, false}};  // one-count moves: no fuzz filter
   bool buttons[128] = {};
   buttons[99] = true;
   for (const auto& st : steps) {
@@ -531,9 +537,12 @@ TEST(HidLab, InputAgeAndUnplugDetection) {
   dev.destroy();
   const rt::Nanos t_gone = rt::monotonic_now();
   lab("uhid_destroy_call_ms", static_cast<double>(t_gone - t_unplug) / 1e6, "ms");
-  ASSERT_TRUE(wait_for(io, [](const InceptorSample& s) {
-    return (s.status & kStatusDeviceLost) != 0 && s.axis(Axis::kCyclicY).state == ChannelState::kStale;
-  }, 1000));
+  ASSERT_TRUE(wait_for(
+      io,
+      [](const InceptorSample& s) {
+        return (s.status & kStatusDeviceLost) != 0 && s.axis(Axis::kCyclicY).state == ChannelState::kStale;
+      },
+      1000));
   InceptorCounters c;
   for (int i = 0; i < 1000; ++i) {
     io.counters().read(c);

@@ -62,8 +62,10 @@ TEST(ForceFeel, StaticCurveIsContinuousAndHasTheConfiguredGradient) {
   // No discontinuity anywhere (MIL figure: "no undesirable discontinuities"):
   // |dF| over 10 um below 10 um * the stiffest local gradient.
   double worst_jump = 0.0;
-  for (double x = p.min_m; x < p.max_m; x += 1e-5) worst_jump = std::max(worst_jump, std::abs(a.static_force_N(x + 1e-5) - a.static_force_N(x)));
-  EXPECT_LT(worst_jump, 1e-5 * (p.soft_stop_gradient_N_per_m + p.breakout_N / p.breakout_width_m + p.gradient_N_per_m + 1e3));
+  for (double x = p.min_m; x < p.max_m; x += 1e-5)
+    worst_jump = std::max(worst_jump, std::abs(a.static_force_N(x + 1e-5) - a.static_force_N(x)));
+  EXPECT_LT(worst_jump,
+            1e-5 * (p.soft_stop_gradient_N_per_m + p.breakout_N / p.breakout_width_m + p.gradient_N_per_m + 1e3));
   // Default cyclic meets the quoted MIL figures: first-inch gradient in
   // [0.5, 2.0] lb/in and first-inch force >= breakout + friction.
   const double lb = 4.4482216152605, inch = 0.0254;
@@ -138,7 +140,8 @@ TEST(ForceFeel, TrimReleaseMovesTheSpringCentre) {
   // the breakout band around the trim point is 1 mm wide).
   EXPECT_NEAR(a.trim_m(), x_released, 1e-3);
   EXPECT_NEAR(a.output().position_m, a.trim_m(), 1e-3);
-  EXPECT_NEAR(a.static_force_N(a.trim_m() + 0.02) - a.static_force_N(a.trim_m()), p.gradient_N_per_m * 0.02 + p.breakout_N, 1e-9);
+  EXPECT_NEAR(a.static_force_N(a.trim_m() + 0.02) - a.static_force_N(a.trim_m()),
+              p.gradient_N_per_m * 0.02 + p.breakout_N, 1e-9);
 }
 
 TEST(ForceFeel, BeepTrimMovesTheCentreAtTheConfiguredRate) {

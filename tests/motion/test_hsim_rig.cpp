@@ -136,11 +136,15 @@ struct Rig {
                                "engage_time_s = 1.0\n"
                                "[motion.output]\n"
                                "host = \"127.0.0.1\"\n"
-                               "port = " << start["motion_port"].get<int>() << "\n"
+                               "port = "
+                            << start["motion_port"].get<int>()
+                            << "\n"
                                "[loading.link]\n"
                                "host = \"127.0.0.1\"\n"
-                               "port = " << start["loader_port"].get<int>() << "\n";
-    std::vector<std::string> args{HSIM_PATH, "run", "--realtime", "--rig", rig_path, "--report", report_dir, "--quiet", "--no-plots"};
+                               "port = "
+                            << start["loader_port"].get<int>() << "\n";
+    std::vector<std::string> args{HSIM_PATH,  "run",      "--realtime", "--rig",     rig_path,
+                                  "--report", report_dir, "--quiet",    "--no-plots"};
     args.insert(args.end(), extra.begin(), extra.end());
     hsim_pid = spawn(args, hsim_out);
   }
@@ -187,8 +191,13 @@ struct Limits {
   double lo, hi, v_max, a_max, park, timeout_ms, park_bound_s;
 };
 Limits limits_of(const json& start) {
-  Limits l{start["min_length_m"], start["max_length_m"], start["v_max_mps"], start["a_max_mps2"],
-           start["park_length_m"], start["timeout_ms"], 0.0};
+  Limits l{start["min_length_m"],
+           start["max_length_m"],
+           start["v_max_mps"],
+           start["a_max_mps2"],
+           start["park_length_m"],
+           start["timeout_ms"],
+           0.0};
   l.park_bound_s = (l.hi - l.lo) / l.v_max + 2.0 * l.v_max / l.a_max;
   return l;
 }
@@ -259,9 +268,10 @@ TEST(HsimDrivesRig, SigkillWhileEngagedParksTheRigWithinItsLimits) {
       << "lost heartbeat -> parked must take at most 100 ms + the park time";
   // The loader lost its host too: it holds (then goes passive).
   EXPECT_TRUE(find_event(log, "loader_holding", "", t_kill)) << "the control loader did not notice the lost host";
-  std::printf("SIGKILL of hsim: last datagram %.1f ms old at detection; parked %.3f s after the last datagram "
-              "(bound %.3f s = %.0f ms + %.3f s); max excursion from park %.4f m\n",
-              age_ms, parked_after_s, L.timeout_ms * 1e-3 + L.park_bound_s, L.timeout_ms, L.park_bound_s, moved);
+  std::printf(
+      "SIGKILL of hsim: last datagram %.1f ms old at detection; parked %.3f s after the last datagram "
+      "(bound %.3f s = %.0f ms + %.3f s); max excursion from park %.4f m\n",
+      age_ms, parked_after_s, L.timeout_ms * 1e-3 + L.park_bound_s, L.timeout_ms, L.park_bound_s, moved);
 }
 
 TEST(HsimDrivesRig, SigtermParksSoftlyThenReports) {
@@ -289,7 +299,8 @@ TEST(HsimDrivesRig, SigtermParksSoftlyThenReports) {
   ASSERT_TRUE(lost);
   double worst = 0.0;
   for (const auto& j : log) {
-    if (j.value("type", "") != "sample" || j["t_ns"].get<std::int64_t>() > lost->at("t_ns").get<std::int64_t>()) continue;
+    if (j.value("type", "") != "sample" || j["t_ns"].get<std::int64_t>() > lost->at("t_ns").get<std::int64_t>())
+      continue;
     if (j["t_ns"].get<std::int64_t>() < lost->at("t_ns").get<std::int64_t>() - 20'000'000) continue;
     for (double l : j["length_m"]) worst = std::max(worst, std::abs(l - L.park));
   }
@@ -312,10 +323,11 @@ TEST(HsimDrivesRig, SigtermParksSoftlyThenReports) {
     EXPECT_NEAR(s["loading"]["reported_trim_m"][i].get<double>(), s["loading"]["trim_command_m"][i].get<double>(), 1e-3)
         << "axis " << i;
   }
-  std::printf("SIGTERM: hsim parked the platform (at park within %.2e m when its datagrams stopped), %d frames, "
-              "%d loader reports, %d watchdog parks, %d loader stale transitions\n",
-              worst, s["motion"]["frames_sent"].get<int>(), s["loading"]["reports"].get<int>(),
-              s["motion"]["watchdog_parks"].get<int>(), s["loading"]["stale_transitions"].get<int>());
+  std::printf(
+      "SIGTERM: hsim parked the platform (at park within %.2e m when its datagrams stopped), %d frames, "
+      "%d loader reports, %d watchdog parks, %d loader stale transitions\n",
+      worst, s["motion"]["frames_sent"].get<int>(), s["loading"]["reports"].get<int>(),
+      s["motion"]["watchdog_parks"].get<int>(), s["loading"]["stale_transitions"].get<int>());
 }
 
 TEST(HsimDrivesRig, LostLoaderMarksTheInceptorStaleOnTheHostSide) {

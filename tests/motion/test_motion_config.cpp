@@ -37,8 +37,10 @@ TEST(MotionConfig, ExplicitActuatorGeometry) {
   const auto g = hsim::motion::default_motion_params().geometry;
   for (std::size_t i = 0; i < 6; ++i) {
     text += "[[motion.geometry.actuator]]\n";
-    text += "base_joint_m = [" + std::to_string(g.base_joint_m[i].x()) + ", " + std::to_string(g.base_joint_m[i].y()) + ", 0.0]\n";
-    text += "platform_joint_m = [" + std::to_string(g.platform_joint_m[i].x()) + ", " + std::to_string(g.platform_joint_m[i].y()) + ", 0.0]\n";
+    text += "base_joint_m = [" + std::to_string(g.base_joint_m[i].x()) + ", " + std::to_string(g.base_joint_m[i].y()) +
+            ", 0.0]\n";
+    text += "platform_joint_m = [" + std::to_string(g.platform_joint_m[i].x()) + ", " +
+            std::to_string(g.platform_joint_m[i].y()) + ", 0.0]\n";
   }
   Document doc = Document::from_string(text, "rig.toml");
   const MotionConfig m = read_motion(doc.root().section("motion"));
@@ -50,27 +52,38 @@ TEST(MotionConfig, ErrorsNameFileLineAndKey) {
   auto error_of = [](const std::string& text, bool loading) -> std::string {
     try {
       Document doc = Document::from_string(text, "rig.toml");
-      if (loading) read_loading(doc.root().section("loading"));
-      else read_motion(doc.root().section("motion"));
+      if (loading)
+        read_loading(doc.root().section("loading"));
+      else
+        read_motion(doc.root().section("motion"));
       doc.finish();
     } catch (const ConfigError& e) {
       return e.what();
     }
     return "";
   };
-  EXPECT_EQ(error_of("[motion.washout.x]\norder = 4\n", false), "rig.toml:2: motion.washout.x.order: must be in [2, 3] (got 4)");
-  EXPECT_EQ(error_of("[motion.limits]\nmax_speed_mps = -1\n", false), "rig.toml:2: motion.limits.max_speed_mps: must be > 0 (got -1)");
-  EXPECT_EQ(error_of("[motion.washout.tilt]\nmax_rate_deg = 3\n", false).rfind("rig.toml:2: motion.washout.tilt.max_rate_deg: unknown key", 0), 0u);
-  EXPECT_EQ(error_of("[loading.link]\nrate_hz = 1000\n", true), "rig.toml:2: loading.link.rate_hz: must be in [50, 400] (got 1000)");
+  EXPECT_EQ(error_of("[motion.washout.x]\norder = 4\n", false),
+            "rig.toml:2: motion.washout.x.order: must be in [2, 3] (got 4)");
+  EXPECT_EQ(error_of("[motion.limits]\nmax_speed_mps = -1\n", false),
+            "rig.toml:2: motion.limits.max_speed_mps: must be > 0 (got -1)");
+  EXPECT_EQ(error_of("[motion.washout.tilt]\nmax_rate_deg = 3\n", false)
+                .rfind("rig.toml:2: motion.washout.tilt.max_rate_deg: unknown key", 0),
+            0u);
+  EXPECT_EQ(error_of("[loading.link]\nrate_hz = 1000\n", true),
+            "rig.toml:2: loading.link.rate_hz: must be in [50, 400] (got 1000)");
   // Geometry whose neutral pose is outside the stroke.
   EXPECT_NE(error_of("[motion.geometry]\nstroke_m = 0.012\n", false).find("stroke too short"), std::string::npos);
   // The links' rule (hal/udp_peer_rule.hpp): bound to loopback by default, so a platform or a
   // loader on another machine needs this machine's address on its network.
-  EXPECT_EQ(error_of("[motion.output]\nhost = \"192.168.1.20\"\n", false).rfind("rig.toml:2: motion.output.host: the peer 192.168.1.20 is not on this machine", 0), 0u)
+  EXPECT_EQ(error_of("[motion.output]\nhost = \"192.168.1.20\"\n", false)
+                .rfind("rig.toml:2: motion.output.host: the peer 192.168.1.20 is not on this machine", 0),
+            0u)
       << error_of("[motion.output]\nhost = \"192.168.1.20\"\n", false);
   EXPECT_EQ(error_of("[loading.link]\nhost = \"10.0.0.7\"\nbind_address = \"127.0.0.1\"\n", true)
-                .rfind("rig.toml:3: loading.link.bind_address: the peer 10.0.0.7 is not on this machine", 0), 0u);
-  EXPECT_EQ(error_of("[loading.link]\nhost = \"loader.local\"\n", true), "rig.toml:2: loading.link.host: must be a numeric IPv4 address (got \"loader.local\")");
+                .rfind("rig.toml:3: loading.link.bind_address: the peer 10.0.0.7 is not on this machine", 0),
+            0u);
+  EXPECT_EQ(error_of("[loading.link]\nhost = \"loader.local\"\n", true),
+            "rig.toml:2: loading.link.host: must be a numeric IPv4 address (got \"loader.local\")");
   EXPECT_EQ(error_of("[loading.link]\nhost = \"10.0.0.7\"\nbind_address = \"10.0.0.1\"\n", true), "");
   EXPECT_EQ(error_of("[motion.output]\nhost = \"10.0.0.8\"\nbind_address = \"0.0.0.0\"\n", false), "");
 }

@@ -80,8 +80,8 @@ TEST(Stewart, InverseForwardRoundTripWithin1um) {
     const auto fk = k.forward(l);  // from neutral
     ASSERT_TRUE(fk.converged) << n;
     worst_pos = std::max(worst_pos, (fk.pose.position_m - pose.position_m).norm());
-    worst_ang = std::max({worst_ang, std::abs(fk.pose.roll_rad - pose.roll_rad), std::abs(fk.pose.pitch_rad - pose.pitch_rad),
-                          std::abs(fk.pose.yaw_rad - pose.yaw_rad)});
+    worst_ang = std::max({worst_ang, std::abs(fk.pose.roll_rad - pose.roll_rad),
+                          std::abs(fk.pose.pitch_rad - pose.pitch_rad), std::abs(fk.pose.yaw_rad - pose.yaw_rad)});
     const Lengths l2 = k.inverse(fk.pose);
     for (std::size_t i = 0; i < 6; ++i) worst_len = std::max(worst_len, std::abs(l2[i] - l[i]));
     worst_it = std::max(worst_it, fk.iterations);

@@ -22,9 +22,9 @@ TEST(MotionFrame, BinaryBigEndianWithStartAndStopBytes) {
   ASSERT_TRUE(f) << err;
   EXPECT_EQ(f->size_bytes, 2u + 2u + 1u + 3u + 2u);
   std::array<double, kFrameChannels> v{};
-  v[0] = 1.0;                       // L1 full: 0xFFFF
-  v[1] = 0.5;                       // L2 half: round(127.5) = 128
-  v[kChannelSurge + 4] = 0.25;      // pitch: round(0.25 * 0xFFFFFF) = 0x400000 (4194303.75 -> 4194304)
+  v[0] = 1.0;                   // L1 full: 0xFFFF
+  v[1] = 0.5;                   // L2 half: round(127.5) = 128
+  v[kChannelSurge + 4] = 0.25;  // pitch: round(0.25 * 0xFFFFFF) = 0x400000 (4194303.75 -> 4194304)
   std::array<std::uint8_t, 32> out{};
   ASSERT_EQ(format_frame(*f, v, out), f->size_bytes);
   const std::array<std::uint8_t, 10> expected{0xFF, 0xFF, 0xFF, 0xFF, 0x80, 0x00, 0x00, 0x40, 0x0D, 0x0A};
@@ -36,8 +36,8 @@ TEST(MotionFrame, AsciiDecimalAndClamping) {
   const auto f = parse_frame_format("'A'{L1:8:dec}'B'{L2:16:dec}0x0A", err);
   ASSERT_TRUE(f) << err;
   std::array<double, kFrameChannels> v{};
-  v[0] = 2.0;            // clamped to 1 -> 255
-  v[1] = std::nan("");   // NaN -> neutral 0.5 -> 32768
+  v[0] = 2.0;           // clamped to 1 -> 255
+  v[1] = std::nan("");  // NaN -> neutral 0.5 -> 32768
   std::array<std::uint8_t, 32> out{};
   const std::size_t n = format_frame(*f, v, out);
   EXPECT_EQ(std::string(out.begin(), out.begin() + static_cast<long>(n)), "A255B32768\n");
@@ -185,7 +185,7 @@ TEST(MotionSender, DecimatesToTheOutputRateAndSendsOnlyWhenEnabled) {
   m.length_m.fill(0.65);  // mid-stroke -> 0x8000 (round(0.5 * 65535) = 32768)
   int sent = 0;
   for (int k = 0; k < 3846; ++k) sent += s.step(m, k);  // 10 s of ticks
-  EXPECT_NEAR(sent, 600, 1);  // 60 Hz for 10 s
+  EXPECT_NEAR(sent, 600, 1);                            // 60 Hz for 10 s
   const auto& p = s.last_packet();
   EXPECT_EQ(p[0], 0xFF);
   EXPECT_EQ(p[1], 0x80);
@@ -264,10 +264,10 @@ TEST(LoaderInceptorSource, ReportsBecomeInceptorAxesThatGoStaleWhenTheLinkIsLost
   ASSERT_EQ(n, static_cast<long>(LoaderCommand::kSize));
   LoaderReport r;
   r.seq = 1;
-  r.buttons = 1u;  // force-trim release held
-  r.axis[0].position_m = 0.06f;    // half forward
-  r.axis[1].position_m = -0.05f;   // half left
-  r.axis[2].position_m = 0.125f;   // collective mid
+  r.buttons = 1u;                 // force-trim release held
+  r.axis[0].position_m = 0.06f;   // half forward
+  r.axis[1].position_m = -0.05f;  // half left
+  r.axis[2].position_m = 0.125f;  // collective mid
   r.axis[3].position_m = 0.0f;
   std::array<std::uint8_t, LoaderReport::kSize> out{};
   encode(r, out);

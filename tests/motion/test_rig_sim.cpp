@@ -87,7 +87,8 @@ std::optional<json> find_event(const std::vector<json>& log, const std::string& 
 std::optional<json> last_event_before(const std::vector<json>& log, const std::string& ev, std::int64_t before) {
   std::optional<json> found;
   for (const auto& j : log)
-    if (j.value("type", "") == "event" && j.value("event", "") == ev && j.at("t_ns").get<std::int64_t>() <= before) found = j;
+    if (j.value("type", "") == "event" && j.value("event", "") == ev && j.at("t_ns").get<std::int64_t>() <= before)
+      found = j;
   return found;
 }
 
@@ -162,7 +163,8 @@ void expect_parked_within_limits(const std::vector<json>& log, const json& start
   ASSERT_TRUE(lost) << how;
   ASSERT_TRUE(parked) << how;
   const double detect_ms = static_cast<double>(lost->at("t_ns").get<std::int64_t>() - t_loss_ns) * 1e-6;
-  const double park_s = static_cast<double>(parked->at("t_ns").get<std::int64_t>() - lost->at("t_ns").get<std::int64_t>()) * 1e-9;
+  const double park_s =
+      static_cast<double>(parked->at("t_ns").get<std::int64_t>() - lost->at("t_ns").get<std::int64_t>()) * 1e-9;
   const double park_bound_s = (hi - lo) / v_max + 2.0 * v_max / a_max;
   // Never before the timeout (age of the last datagram when the rig parked),
   // at most one 1 ms rig tick + slack after it; and at most 100 ms + one host
@@ -179,10 +181,12 @@ void expect_parked_within_limits(const std::vector<json>& log, const json& start
   EXPECT_LE(summary["max_v_mps"].get<double>(), v_max * (1 + 1e-6));
   EXPECT_LE(summary["max_a_mps2"].get<double>(), a_max * (1 + 1e-6));
   EXPECT_EQ(summary["out_of_stroke_commands"].get<int>(), 0);
-  std::printf("%s: last datagram %.1f ms old at detection, %.1f ms after the kill; parked %.3f s later (bound %.3f s), max |v| %.4f m/s, max |a| %.3f m/s^2, "
-              "max excursion from park %.4f m\n",
-              how, age_ms, detect_ms, park_s, park_bound_s, summary["max_v_mps"].get<double>(),
-              summary["max_a_mps2"].get<double>(), moved);
+  std::printf(
+      "%s: last datagram %.1f ms old at detection, %.1f ms after the kill; parked %.3f s later (bound %.3f s), max |v| "
+      "%.4f m/s, max |a| %.3f m/s^2, "
+      "max excursion from park %.4f m\n",
+      how, age_ms, detect_ms, park_s, park_bound_s, summary["max_v_mps"].get<double>(),
+      summary["max_a_mps2"].get<double>(), moved);
 }
 
 }  // namespace
@@ -278,7 +282,8 @@ TEST(RigSim, LoaderBackDrivesTrimThenHoldsAndGoesPassiveOnLinkLoss) {
   ASSERT_TRUE(passive);
   const auto holding = last_event_before(log, "loader_holding", passive->at("t_ns").get<std::int64_t>());
   ASSERT_TRUE(holding);
-  const double hold_s = static_cast<double>(passive->at("t_ns").get<std::int64_t>() - holding->at("t_ns").get<std::int64_t>()) * 1e-9;
+  const double hold_s =
+      static_cast<double>(passive->at("t_ns").get<std::int64_t>() - holding->at("t_ns").get<std::int64_t>()) * 1e-9;
   EXPECT_NEAR(hold_s, 0.5, 0.02);
   // Passive: the stick stays where it was (no spring, no back-drive): 1 mm.
   double first = -1.0, final_pos = 0.0;

@@ -92,9 +92,12 @@ TEST(Shaper, FuzzRandomTargetsNeverLeaveTheLimits) {
   double target = 0.7;
   for (int k = 0; k < 400000; ++k) {
     const double r = u(rng);
-    if (r < 0.002) target = -1.0 + 3.0 * u(rng);            // jump anywhere, even far outside
-    else if (r < 0.004) target = std::nan("");
-    else if (r < 0.5) target += 0.002 * (u(rng) - 0.5);     // noise
+    if (r < 0.002)
+      target = -1.0 + 3.0 * u(rng);  // jump anywhere, even far outside
+    else if (r < 0.004)
+      target = std::nan("");
+    else if (r < 0.5)
+      target += 0.002 * (u(rng) - 0.5);  // noise
     if (!std::isfinite(target) && u(rng) < 0.01) target = 0.7;
     s.step(target, lim, kDt);
     chk.sample(s.position(), kDt);

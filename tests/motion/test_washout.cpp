@@ -72,10 +72,11 @@ TEST(Washout, SustainedLongitudinalStepOnsetTiltAndReturn) {
   // Back to neutral 80 s after the step ends: x within 1 mm, tilt 0.01 deg.
   EXPECT_LT(std::abs(end.pose.position_m.x()), 1e-3);
   EXPECT_NEAR(rad_to_deg(end.pose.pitch_rad), 0.0, 0.01);
-  std::printf("0.2 g step: onset cue %.3f m/s^2 (scaled step %.3f), max tilt rate %.4f deg/s, tilt %.3f deg, "
-              "max |x| %.4f m, x at release %.5f m, x at end %.5f m\n",
-              peak_cue, scale * a, rad_to_deg(max_tilt_rate), rad_to_deg(pitch_at_off), max_x, x_at_off,
-              end.pose.position_m.x());
+  std::printf(
+      "0.2 g step: onset cue %.3f m/s^2 (scaled step %.3f), max tilt rate %.4f deg/s, tilt %.3f deg, "
+      "max |x| %.4f m, x at release %.5f m, x at end %.5f m\n",
+      peak_cue, scale * a, rad_to_deg(max_tilt_rate), rad_to_deg(pitch_at_off), max_x, x_at_off,
+      end.pose.position_m.x());
 }
 
 namespace {
@@ -133,7 +134,10 @@ TEST(Washout, TranslationalChannelsMatchConfiguredFilters) {
           },
           f, 0.5, 80.0);
       expect_match(y, w.translation_position_response(axis, 2.0 * std::numbers::pi * f),
-                   axis == 0 ? "surge x/f_x" : axis == 1 ? "sway y/f_y" : "heave z/f_z", f);
+                   axis == 0   ? "surge x/f_x"
+                   : axis == 1 ? "sway y/f_y"
+                               : "heave z/f_z",
+                   f);
     }
   }
 }
@@ -152,7 +156,10 @@ TEST(Washout, RotationalChannelsMatchConfiguredFilters) {
           },
           f, 0.01, 20.0);
       expect_match(y, w.rotation_angle_response(axis, 2.0 * std::numbers::pi * f),
-                   axis == 0 ? "roll/p" : axis == 1 ? "pitch/q" : "yaw/r", f);
+                   axis == 0   ? "roll/p"
+                   : axis == 1 ? "pitch/q"
+                               : "yaw/r",
+                   f);
     }
   }
 }

@@ -105,8 +105,9 @@ TEST(Pilot, PortQuarterApproachLandsOnTheSpot) {
   const Landing l = fly(Approach::kPortQuarter, -200.0, -120.0, 40.0, 12.0, true, 0.0);
   ASSERT_TRUE(l.landed);
   RecordProperty("touchdown_time_s", std::to_string(l.t));
-  std::printf("port quarter: touchdown at %.1f s, %.2f m from the spot, sink %.2f m/s\n", l.t, std::hypot(l.x, l.y), l.sink);
-  EXPECT_GT(l.t, 30.0);  // 230 m at <= 20 m/s plus the mission task elements
+  std::printf("port quarter: touchdown at %.1f s, %.2f m from the spot, sink %.2f m/s\n", l.t, std::hypot(l.x, l.y),
+              l.sink);
+  EXPECT_GT(l.t, 30.0);                  // 230 m at <= 20 m/s plus the mission task elements
   EXPECT_LT(std::hypot(l.x, l.y), 0.5);  // criterion of the missions: 2 m
   EXPECT_GT(l.sink, -1.5);               // sink rate below 1.5 m/s
   EXPECT_GE(l.phases_seen, 6);           // approach .. descend all visited

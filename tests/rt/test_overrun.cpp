@@ -73,10 +73,10 @@ TEST(Overrun, RunLateDropsNoReleaseAndCountsEveryLateOne) {
   std::uint32_t long_steps = 0;
   for (std::uint32_t i = 0; i < logged; ++i) {
     const hsim::rt::MissRecord& r = s.miss_log[i];
-    const hsim::rt::MissCause largest =
-        r.wakeup_late_ns >= r.cpu_ns && r.wakeup_late_ns >= r.preempted_ns ? hsim::rt::MissCause::kLateWakeup
-        : r.preempted_ns > r.cpu_ns                                        ? hsim::rt::MissCause::kPreempted
-                                                                           : hsim::rt::MissCause::kLongStep;
+    const hsim::rt::MissCause largest = r.wakeup_late_ns >= r.cpu_ns && r.wakeup_late_ns >= r.preempted_ns
+                                            ? hsim::rt::MissCause::kLateWakeup
+                                        : r.preempted_ns > r.cpu_ns ? hsim::rt::MissCause::kPreempted
+                                                                    : hsim::rt::MissCause::kLongStep;
     if (largest == hsim::rt::MissCause::kLateWakeup) {
       // A late start is the task's own backlog when its previous job ran into
       // this release: always so for the release right after a burning one

@@ -3,8 +3,8 @@
 
 #include "rt/schedulability.hpp"
 
-using hsim::rt::AnalysisTask;
 using hsim::rt::analyse;
+using hsim::rt::AnalysisTask;
 
 namespace {
 // Times in abstract units (the analysis is unit-free); priority by order.

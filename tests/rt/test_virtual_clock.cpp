@@ -58,15 +58,19 @@ TEST(VirtualClock, PriorityOrderWithinATickAndDivisors) {
   EXPECT_EQ(t.events[3], std::make_pair(1, std::uint64_t{1}));
   EXPECT_EQ(t.events[4], std::make_pair(3, std::uint64_t{1}));
   for (auto [id, tick] : t.events) {
-    if (id == 0) { EXPECT_EQ(tick % 8, 0u); }
-    if (id == 2) { EXPECT_EQ(tick % 6, 0u); }
-    if (id == 3) { EXPECT_EQ(tick % 2, 1u); }
+    if (id == 0) {
+      EXPECT_EQ(tick % 8, 0u);
+    }
+    if (id == 2) {
+      EXPECT_EQ(tick % 6, 0u);
+    }
+    if (id == 3) {
+      EXPECT_EQ(tick % 2, 1u);
+    }
   }
 }
 
-TEST(VirtualClock, Deterministic) {
-  EXPECT_EQ(run_once(200).events, run_once(200).events);
-}
+TEST(VirtualClock, Deterministic) { EXPECT_EQ(run_once(200).events, run_once(200).events); }
 
 TEST(VirtualClock, UnschedulableTableIsRefusedWithNumbers) {
   constexpr TaskSpec heavy[] = {

@@ -39,7 +39,8 @@ TEST(ShipConfig, FrigateFileMatchesTheBuiltInDefault) {
   EXPECT_EQ(p.monitor.roll_limit_deg, 3.0);
   ASSERT_EQ(p.rao.omega_radps.size(), d.rao.omega_radps.size());
   for (int k = 0; k < ship::kDofs; ++k)
-    for (std::size_t i = 0; i < p.rao.value[k].size(); ++i) ASSERT_NEAR(std::abs(p.rao.value[k][i] - d.rao.value[k][i]), 0.0, 1e-12);
+    for (std::size_t i = 0; i < p.rao.value[k].size(); ++i)
+      ASSERT_NEAR(std::abs(p.rao.value[k][i] - d.rao.value[k][i]), 0.0, 1e-12);
 }
 
 TEST(ShipConfig, ErrorsNameFileLineAndKey) {
@@ -57,7 +58,8 @@ TEST(ShipConfig, ErrorsNameFileLineAndKey) {
   } catch (const config::ConfigError& e) {
     EXPECT_EQ(e.line(), line);
     EXPECT_EQ(e.key(), "hull.gm_transverse_m");
-    EXPECT_NE(std::string(e.what()).find(path + ":" + std::to_string(line) + ": hull.gm_transverse_m:"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find(path + ":" + std::to_string(line) + ": hull.gm_transverse_m:"),
+              std::string::npos)
         << e.what();
   }
   std::string unknown = text + "\n[deck2]\nx_m = 1.0\n";
@@ -73,7 +75,8 @@ TEST(ShipConfig, CsvRoundTrip) {
   ASSERT_EQ(t.heading_deg, d.rao.heading_deg);
   ASSERT_EQ(t.omega_radps.size(), d.rao.omega_radps.size());
   for (int k = 0; k < ship::kDofs; ++k)
-    for (std::size_t i = 0; i < t.value[k].size(); ++i) ASSERT_NEAR(std::abs(t.value[k][i] - d.rao.value[k][i]), 0.0, 1e-14);
+    for (std::size_t i = 0; i < t.value[k].size(); ++i)
+      ASSERT_NEAR(std::abs(t.value[k][i] - d.rao.value[k][i]), 0.0, 1e-14);
   // A ship file pointing at the CSV gives the same motion table.
   std::string text = read(source("config/ship/frigate.toml"));
   text.replace(text.find("source = \"closed_form\""), 22, "source = \"file\"\nfile = \"hsim_ship_rao.csv\"");
@@ -99,13 +102,17 @@ TEST(ShipConfig, WamitAxesAndLagPhaseAreConverted) {
   // lag phase and headings from x toward port, on the half plane 0..180:
   // FRD heave = -heave_up, the heading beta_wamit = 90 (waves toward port)
   // is beta_frd = 270, mirrored to 90 with sway, roll and yaw negated.
-  std::string csv = "# axes = wamit\n# phase = lag\n# rotation_unit = deg\nfrequency_radps,heading_deg,dof,amplitude,phase_deg\n";
+  std::string csv =
+      "# axes = wamit\n# phase = lag\n# rotation_unit = deg\nfrequency_radps,heading_deg,dof,amplitude,phase_deg\n";
   for (double w : {0.5, 1.0})
     for (double h : {0.0, 90.0, 180.0})
       for (const char* dof : {"surge", "sway", "heave", "roll", "pitch", "yaw"}) {
         const bool heave = std::string(dof) == "heave", roll = std::string(dof) == "roll";
-        csv += std::to_string(w) + "," + std::to_string(h) + "," + dof + "," + (heave ? "0.9" : roll ? "2.0" : "0.1") + "," +
-               (heave ? "30" : "0") + "\n";
+        csv += std::to_string(w) + "," + std::to_string(h) + "," + dof + "," +
+               (heave  ? "0.9"
+                : roll ? "2.0"
+                       : "0.1") +
+               "," + (heave ? "30" : "0") + "\n";
       }
   const std::string path = temp("wamit.csv");
   write(path, csv);

@@ -102,10 +102,17 @@ TEST(Linearity, RegularWaveSteadyResponseEqualsRao) {
   // form) at |omega_e|; the measurement fits wave and response over the last
   // 200 s at |omega_e| (least squares), after 300 s of settling.
   const RegularCase cases[] = {
-      {9.7, 12.0, 180.0, kHeave}, {9.7, 12.0, 180.0, kPitch}, {9.7, 0.0, 150.0, kHeave},
-      {11.0, 0.0, 90.0, kRoll},   {8.0, 12.0, 120.0, kRoll},  {9.7, 12.0, 60.0, kRoll},
-      {9.7, 12.0, 120.0, kSway},  {14.0, 12.0, 135.0, kYaw},   {9.7, 12.0, 150.0, kSurge},
-      {3.3, 12.0, 45.0, kRoll},   // omega = 1.90 rad/s > g / (U cos beta): the encounter frequency folds
+      {9.7, 12.0, 180.0, kHeave},
+      {9.7, 12.0, 180.0, kPitch},
+      {9.7, 0.0, 150.0, kHeave},
+      {11.0, 0.0, 90.0, kRoll},
+      {8.0, 12.0, 120.0, kRoll},
+      {9.7, 12.0, 60.0, kRoll},
+      {9.7, 12.0, 120.0, kSway},
+      {14.0, 12.0, 135.0, kYaw},
+      {9.7, 12.0, 150.0, kSurge},
+      // omega = 1.90 rad/s > g / (U cos beta): the encounter frequency folds
+      {3.3, 12.0, 45.0, kRoll},
       {3.3, 12.0, 45.0, kSway},
   };
   const Params& p = frigate();
@@ -137,8 +144,9 @@ TEST(Linearity, RegularWaveSteadyResponseEqualsRao) {
     SCOPED_TRACE(::testing::Message() << kDofNames[c.dof] << " T " << c.period_s << " U " << c.speed_kt << " beta "
                                       << c.beta_deg << " we " << we);
     ASSERT_GT(std::abs(e), 1e-3);
-    std::printf("  %-5s T %4.1f s U %4.1f kt beta %5.1f: |H| %.5f expected %.5f, phase error %.3f deg\n", kDofNames[c.dof],
-                c.period_s, c.speed_kt, c.beta_deg, std::abs(h), std::abs(e), wrap_deg(std::arg(h) / kDeg - std::arg(e) / kDeg));
+    std::printf("  %-5s T %4.1f s U %4.1f kt beta %5.1f: |H| %.5f expected %.5f, phase error %.3f deg\n",
+                kDofNames[c.dof], c.period_s, c.speed_kt, c.beta_deg, std::abs(h), std::abs(e),
+                wrap_deg(std::arg(h) / kDeg - std::arg(e) / kDeg));
     EXPECT_NEAR(std::abs(h), std::abs(e), 0.01 * std::abs(e));
     EXPECT_NEAR(wrap_deg(std::arg(h) / kDeg - std::arg(e) / kDeg), 0.0, 2.0);
   }
@@ -156,7 +164,7 @@ TEST(Linearity, ResponseVarianceMatchesSpectralIntegral) {
   // directions are stratified-random, so few suffice without bias).
   const Params& base = frigate();
   Params p = base;
-  p.waves.update_interval_s = 0.5;   // the statistics, not the interpolation, are tested here
+  p.waves.update_interval_s = 0.5;  // the statistics, not the interpolation, are tested here
   p.waves.coefficient_refresh_s = 1.0;
   SeaParams sp;
   SeaParams::from_sea_state(5, sp);
@@ -180,7 +188,8 @@ TEST(Linearity, ResponseVarianceMatchesSpectralIntegral) {
         const double d = -kPi / 2.0 + hb * j;
         const double beta = 150.0 + d / kDeg;
         const double we = std::abs(encounter(w, u, beta * kDeg));
-        const Complex h = dof == kRoll ? roll_excitation(p.hull.main, w, beta) * osc.response(we) : p.rao.at(dof, we, beta);
+        const Complex h =
+            dof == kRoll ? roll_excitation(p.hull.main, w, beta) * osc.response(we) : p.rao.at(dof, we, beta);
         const double cb = (j == 0 || j == nb) ? 1.0 : (j % 2 ? 4.0 : 2.0);
         sum += cw * cb * std::norm(h) * s * spreading_density(sp.spreading_s, d);
       }
@@ -209,8 +218,8 @@ TEST(Linearity, ResponseVarianceMatchesSpectralIntegral) {
   }
   for (int k = 0; k < 3; ++k) {
     const double e = expected(dofs[k]);
-    std::printf("  %-5s variance: time series %.5g, spectral integral %.5g (ratio %.4f)\n", kDofNames[dofs[k]], var[k], e,
-                var[k] / e);
+    std::printf("  %-5s variance: time series %.5g, spectral integral %.5g (ratio %.4f)\n", kDofNames[dofs[k]], var[k],
+                e, var[k] / e);
     EXPECT_NEAR(var[k], e, 0.05 * e) << kDofNames[dofs[k]];
   }
 }
@@ -244,8 +253,8 @@ TEST(Roll, NaturalPeriodAndFreeDecayDamping) {
     const double delta = std::log(peaks[0] / peaks[1]);
     const double zeta_measured = delta / std::sqrt(4.0 * kPi * kPi + delta * delta);
     EXPECT_NEAR(td * std::sqrt(1.0 - zeta_measured * zeta_measured), tn, 0.02 * tn);
-    std::printf("  roll free decay zeta %.3f: Td %.4f s -> Tn %.4f s (closed form %.4f s), zeta measured %.5f\n", zeta, td,
-                td * std::sqrt(1.0 - zeta_measured * zeta_measured), tn, zeta_measured);
+    std::printf("  roll free decay zeta %.3f: Td %.4f s -> Tn %.4f s (closed form %.4f s), zeta measured %.5f\n", zeta,
+                td, td * std::sqrt(1.0 - zeta_measured * zeta_measured), tn, zeta_measured);
     EXPECT_NEAR(zeta_measured, zeta, 0.02 * zeta);
   }
   // The frigate's roll period lies in the DTMB 5415 estimate 10.1-11.1 s (reference.md).
@@ -339,20 +348,25 @@ ShipModel make_ss5(std::uint64_t seed) {
 
 namespace {
 bool eq(double x, double y) { return std::memcmp(&x, &y, sizeof x) == 0; }
-bool eq(const Eigen::Vector3d& x, const Eigen::Vector3d& y) { return eq(x.x(), y.x()) && eq(x.y(), y.y()) && eq(x.z(), y.z()); }
+bool eq(const Eigen::Vector3d& x, const Eigen::Vector3d& y) {
+  return eq(x.x(), y.x()) && eq(x.y(), y.y()) && eq(x.z(), y.z());
+}
 bool same_bits(const ShipState& a, const ShipState& b) {
-  bool ok = eq(a.t_s, b.t_s) && eq(a.north_m, b.north_m) && eq(a.east_m, b.east_m) && eq(a.heading_rad, b.heading_rad) &&
-            eq(a.u_mps, b.u_mps) && eq(a.v_mps, b.v_mps) && eq(a.r_radps, b.r_radps) && eq(a.rudder_rad, b.rudder_rad) &&
-            eq(a.thrust_N, b.thrust_N) && eq(a.roll_rad, b.roll_rad) && eq(a.roll_rate_radps, b.roll_rate_radps) &&
+  bool ok = eq(a.t_s, b.t_s) && eq(a.north_m, b.north_m) && eq(a.east_m, b.east_m) &&
+            eq(a.heading_rad, b.heading_rad) && eq(a.u_mps, b.u_mps) && eq(a.v_mps, b.v_mps) &&
+            eq(a.r_radps, b.r_radps) && eq(a.rudder_rad, b.rudder_rad) && eq(a.thrust_N, b.thrust_N) &&
+            eq(a.roll_rad, b.roll_rad) && eq(a.roll_rate_radps, b.roll_rate_radps) &&
             eq(a.wave_at_ship_m, b.wave_at_ship_m);
-  for (int d = 0; d < kDofs; ++d) ok = ok && eq(a.wf[d], b.wf[d]) && eq(a.wf_rate[d], b.wf_rate[d]) && eq(a.wf_acc[d], b.wf_acc[d]);
+  for (int d = 0; d < kDofs; ++d)
+    ok = ok && eq(a.wf[d], b.wf[d]) && eq(a.wf_rate[d], b.wf_rate[d]) && eq(a.wf_acc[d], b.wf_acc[d]);
   return ok;
 }
 bool same_bits(const hsim::common::DeckState& a, const hsim::common::DeckState& b) {
   return eq(a.spot_position_ned_m, b.spot_position_ned_m) && eq(a.spot_velocity_ned_mps, b.spot_velocity_ned_mps) &&
-         eq(a.spot_acceleration_ned_mps2, b.spot_acceleration_ned_mps2) && eq(a.omega_world_radps, b.omega_world_radps) &&
-         eq(a.q_world_deck.w(), b.q_world_deck.w()) && eq(a.q_world_deck.x(), b.q_world_deck.x()) &&
-         eq(a.q_world_deck.y(), b.q_world_deck.y()) && eq(a.q_world_deck.z(), b.q_world_deck.z());
+         eq(a.spot_acceleration_ned_mps2, b.spot_acceleration_ned_mps2) &&
+         eq(a.omega_world_radps, b.omega_world_radps) && eq(a.q_world_deck.w(), b.q_world_deck.w()) &&
+         eq(a.q_world_deck.x(), b.q_world_deck.x()) && eq(a.q_world_deck.y(), b.q_world_deck.y()) &&
+         eq(a.q_world_deck.z(), b.q_world_deck.z());
 }
 }  // namespace
 
@@ -405,9 +419,10 @@ TEST(Deck, ContinuousAcrossWaveNodesAndConsistent) {
   expect_derivatives_consistent(d);
   // deck(t) between steps is continuous with the steps either side.
   const hsim::common::DeckState mid = ship.deck(ship.state().t_s - 0.5 * kDt);
-  EXPECT_LT((mid.spot_position_ned_m - 0.5 * (d[d.size() - 1].spot_position_ned_m + d[d.size() - 2].spot_position_ned_m))
-                .norm(),
-            1e-4);
+  EXPECT_LT(
+      (mid.spot_position_ned_m - 0.5 * (d[d.size() - 1].spot_position_ned_m + d[d.size() - 2].spot_position_ned_m))
+          .norm(),
+      1e-4);
 }
 
 TEST(Deck, AngularVelocityMatchesAttitudeRate) {
@@ -471,7 +486,8 @@ TEST(SeaChange, UnchangedUntilTheFadeThenTheNewSeaItself) {
   EXPECT_EQ(b.sea_change_progress(), -1.0);
   ASSERT_TRUE(b.begin_sea_change(incoming, 20.0));
   EXPECT_FALSE(b.begin_sea_change(another, 20.0));  // one change at a time
-  EXPECT_EQ(incoming.size(), static_cast<std::size_t>(b.incoming_sea_params().n_frequencies * b.incoming_sea_params().n_directions));
+  EXPECT_EQ(incoming.size(),
+            static_cast<std::size_t>(b.incoming_sea_params().n_frequencies * b.incoming_sea_params().n_directions));
   EXPECT_DOUBLE_EQ(b.incoming_sea_params().hs_m, 5.0);
   const double t_begin = b.state().t_s;
   double fade_began = -1.0, fade_ended = -1.0;
@@ -516,7 +532,8 @@ TEST(SeaChange, DeckStaysContinuous) {
   for (int i = 0; i < static_cast<int>(32.0 / kDt); ++i) {
     ship.step(kDt);
     d.push_back(ship.deck());
-    if (ship.sea_change_progress() < 0.0) heave_rate_after = std::max(heave_rate_after, std::abs(ship.state().wf_rate[kHeave]));
+    if (ship.sea_change_progress() < 0.0)
+      heave_rate_after = std::max(heave_rate_after, std::abs(ship.state().wf_rate[kHeave]));
   }
   EXPECT_LT(ship.sea_change_progress(), 0.0);  // over
   expect_derivatives_consistent(d);

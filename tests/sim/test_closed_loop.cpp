@@ -47,7 +47,8 @@ Flight fly(int axis, const afcs::ModeRequest& modes, double duration_s, double g
   EXPECT_TRUE(tr.converged) << tr.message;
   heli::State st = tr.state;
   const double dt = model.nominal_dt_s();
-  const std::array<double, 4> trim_stick{tr.pilot.long_cyclic, tr.pilot.lat_cyclic, tr.pilot.collective, tr.pilot.pedal};
+  const std::array<double, 4> trim_stick{tr.pilot.long_cyclic, tr.pilot.lat_cyclic, tr.pilot.collective,
+                                         tr.pilot.pedal};
   afcs::Params ap;
   afcs::PilotInput pin;
   pin.stick = trim_stick;

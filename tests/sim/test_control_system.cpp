@@ -80,7 +80,8 @@ TEST(ControlSystemInTheLoop, TheAw101ServosStartAtRestAndPassThePilotsStepsAtThe
   test::run_schedule(sim, 4000, &h);
   const auto& st = h.states;
   const auto rigging = [&](const tasks::SimState& s) {
-    const heli::BladeAngles b = heli::blade_angles(setup.aircraft.rigging, {s.controls[0], s.controls[1], s.controls[2], s.controls[3]});
+    const heli::BladeAngles b =
+        heli::blade_angles(setup.aircraft.rigging, {s.controls[0], s.controls[1], s.controls[2], s.controls[3]});
     return std::array<double, 4>{b.theta0_rad, b.theta1c_rad, b.theta1s_rad, b.tail_collective_rad};
   };
   const auto first = rigging(st[0]);

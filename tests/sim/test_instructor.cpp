@@ -81,7 +81,8 @@ class Instructor final : public rt::Task {
     std::uint64_t tick;
     tasks::IosCommand command;
   };
-  Instructor(tasks::Simulation& sim, std::vector<At> plan) : sim_(sim), inner_(test::dynamics_task(sim)), plan_(std::move(plan)) {
+  Instructor(tasks::Simulation& sim, std::vector<At> plan)
+      : sim_(sim), inner_(test::dynamics_task(sim)), plan_(std::move(plan)) {
     t_.reserve(20000);
   }
   void step(const rt::TickContext& ctx) noexcept override {
@@ -226,7 +227,6 @@ TEST(SimulationWind, AnInstructorsWindIsReachedAtOneMetrePerSecondPerSecond) {
   EXPECT_EQ(ios.last_.ios_seq, 1u);
 }
 
-
 // What the IOS does for a reset or a reposition: trim, publish, queue.
 using test::Hooked;
 
@@ -261,7 +261,8 @@ TEST(SimulationRestart, ARepositionPutsTheAircraftHoveringOverThePointAndThePilo
   // Placed over the calm-water ship (what the automatic pilot flies by); the moving deck is near.
   EXPECT_NEAR(at.mean_rel_pos_m[0], rq.rel_x_m, 0.05);
   EXPECT_NEAR(at.mean_rel_pos_m[1], rq.rel_y_m, 0.05);
-  EXPECT_NEAR(at.wheel_height_over_mean_deck_m, rq.height_m, 0.3) << "the attitude moves the lowest wheel by centimetres";
+  EXPECT_NEAR(at.wheel_height_over_mean_deck_m, rq.height_m, 0.3)
+      << "the attitude moves the lowest wheel by centimetres";
   EXPECT_NEAR(at.rel_pos_m[0], rq.rel_x_m, 2.0);
   EXPECT_NEAR(at.rel_pos_m[1], rq.rel_y_m, 2.0);
   EXPECT_NEAR(at.wheel_height_over_deck_m, rq.height_m, 2.0) << "the deck heaves";
@@ -300,7 +301,9 @@ TEST(SimulationRestart, AResetWhileFrozenShowsTheStartAndFliesFromItOnRun) {
   EXPECT_NEAR(frozen_moved.mean_rel_pos_m[1], setup.scenario.start_y_m, 0.05);
   EXPECT_NEAR(frozen_moved.wheel_height_over_mean_deck_m, setup.scenario.start_height_m, 0.3);
   EXPECT_GT(std::hypot(h.states[2500].mean_rel_pos_m[0] - setup.scenario.start_x_m,
-                       h.states[2500].mean_rel_pos_m[1] - setup.scenario.start_y_m), 10.0) << "it had flown on";
+                       h.states[2500].mean_rel_pos_m[1] - setup.scenario.start_y_m),
+            10.0)
+      << "it had flown on";
   EXPECT_EQ(frozen_moved.ios_seq, 2u);
   // Flying again from the start: the path relative to the calm-water ship (what the automatic
   // pilot flies by) is the first time's, within the first start's offset (placed on the deck as
@@ -407,9 +410,9 @@ TEST(SimulationInstructor, AFrozenInceptorAxisHoldsAndAFailedEngineIsFlownWithou
   Hooked h(sim, [&](std::uint64_t k) {
     auto& q = sim.instructor().commands;
     const auto seq = static_cast<std::uint32_t>(k / 1000);
-    if (k == 1000) q.push(command(seq, cmd::Fail{tasks::Failure::kInceptor, true, 2}));   // collective
+    if (k == 1000) q.push(command(seq, cmd::Fail{tasks::Failure::kInceptor, true, 2}));  // collective
     if (k == 3000) q.push(command(seq, cmd::Fail{tasks::Failure::kInceptor, false, 2}));
-    if (k == 4000) q.push(command(seq, cmd::Fail{tasks::Failure::kEngine, true, 2}));     // engine 2
+    if (k == 4000) q.push(command(seq, cmd::Fail{tasks::Failure::kEngine, true, 2}));  // engine 2
   });
   test::run_schedule(sim, 6000, &h);
   for (std::size_t k = 1001; k < 3000; ++k) ASSERT_EQ(h.states[k].pilot_stick[2], h.states[1001].pilot_stick[2]) << k;

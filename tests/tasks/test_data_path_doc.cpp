@@ -32,7 +32,8 @@ std::vector<std::vector<std::string>> doc_rows() {
     if (line.rfind("|", 0) != 0) break;
     std::vector<std::string> cells;
     std::size_t a = 1;
-    for (std::size_t b; (b = line.find(" | ", a)) != std::string::npos; a = b + 3) cells.push_back(plain(line.substr(a, b - a)));
+    for (std::size_t b; (b = line.find(" | ", a)) != std::string::npos; a = b + 3)
+      cells.push_back(plain(line.substr(a, b - a)));
     cells.push_back(plain(line.substr(a, line.rfind('|') - a)));
     rows.push_back(cells);
   }

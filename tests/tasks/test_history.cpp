@@ -36,9 +36,9 @@ TEST(History, TheHeaderIsTheTablesNamesInOrder) {
 
 TEST(History, EveryColumnsUnitIsTheOneItsNameCarries) {
   // The suffix of a name says its unit (config/README: a unit in every name).
-  const std::map<std::string, std::string> suffix{{"_s", "s"},         {"_m", "m"},         {"_mps", "m/s"},
-                                                  {"_deg", "deg"},     {"_degps", "deg/s"}, {"_kt", "kt"},
-                                                  {"_kW", "kW"},       {"_kNm", "kN m"},    {"_radps", "rad/s"}};
+  const std::map<std::string, std::string> suffix{{"_s", "s"},     {"_m", "m"},         {"_mps", "m/s"},
+                                                  {"_deg", "deg"}, {"_degps", "deg/s"}, {"_kt", "kt"},
+                                                  {"_kW", "kW"},   {"_kNm", "kN m"},    {"_radps", "rad/s"}};
   for (const auto& c : kHistoryColumns) {
     const std::string n = c.name;
     std::string unit = "-";

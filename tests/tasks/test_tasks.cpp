@@ -247,7 +247,8 @@ TEST(LoadingTask, TheSpringCentreFollowsTheAfcsTrimAndTheHumansTrimRelease) {
   EXPECT_NEAR(r.trim_command_m[0], 0.11 * 0.12, 1e-12);
   hal::InceptorSample loader;
   ASSERT_NE(d.loader_inceptor.read(loader), 0u);
-  EXPECT_EQ(loader.axes[0].state, hal::ChannelState::kWaiting) << "no report from the loader yet: its sticks fly nothing";
+  EXPECT_EQ(loader.axes[0].state, hal::ChannelState::kWaiting)
+      << "no report from the loader yet: its sticks fly nothing";
   // A human flying: the start's trim position, moved to the stick while the
   // force-trim release is held.
   ctl.human_in_control = true;

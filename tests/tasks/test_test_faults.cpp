@@ -49,7 +49,7 @@ struct Counting final : hsim::rt::Task {
 
 TEST(TestFaults, AStormBurnsItsReleasesFromItsTimeAfterTheStep) {
   TestFaults f;
-  ASSERT_EQ(hsim::tasks::parse_test_fault("overrun@0.01:sas:3:2", f), "");  // from tick 10 at dt = 1 ms
+  ASSERT_EQ(hsim::tasks::parse_test_fault("overrun@0.01:sas:3:2", f), "");      // from tick 10 at dt = 1 ms
   ASSERT_EQ(hsim::tasks::parse_test_fault("overrun@0:dynamics:50:50", f), "");  // another task's: not this one's
   Counting inner;
   hsim::tasks::StormTask storm(inner, TaskId::kSas, f);

@@ -45,7 +45,8 @@ Inputs make_inputs(std::size_t n) {
     in.phase.push_back(unit(g) * std::pow(10.0, decade(g) * 5.0 / 6.0));
   }
   // exact zeros and axes
-  const double specials[][2] = {{0.0, 1.0}, {0.0, -1.0}, {-0.0, 1.0}, {1.0, 0.0}, {-1.0, 0.0}, {0.0, 0.0}, {1e-300, 1.0}};
+  const double specials[][2] = {{0.0, 1.0},  {0.0, -1.0}, {-0.0, 1.0},  {1.0, 0.0},
+                                {-1.0, 0.0}, {0.0, 0.0},  {1e-300, 1.0}};
   for (std::size_t i = 0; i < std::size(specials); ++i) {
     in.y[i] = specials[i][0];
     in.x[i] = specials[i][1];
@@ -105,12 +106,15 @@ TEST(Vecmath, WithinOneUlpOfALongDoubleReference) {
     const long double ra = std::atan2(static_cast<long double>(in.y[i]), static_cast<long double>(in.x[i]));
     const long double rs = std::sin(static_cast<long double>(in.phase[i]));
     const long double rc = std::cos(static_cast<long double>(in.phase[i]));
-    if (ra != 0.0L) worst_a = std::max(worst_a, ulps(a[i], ra));
-    else EXPECT_EQ(a[i], 0.0) << i;
+    if (ra != 0.0L)
+      worst_a = std::max(worst_a, ulps(a[i], ra));
+    else
+      EXPECT_EQ(a[i], 0.0) << i;
     if (rs != 0.0L) worst_s = std::max(worst_s, ulps(s[i], rs));
     worst_c = std::max(worst_c, ulps(c[i], rc));
   }
-  ::testing::Test::RecordProperty("worst_ulp", std::to_string(worst_a) + " " + std::to_string(worst_s) + " " + std::to_string(worst_c));
+  ::testing::Test::RecordProperty(
+      "worst_ulp", std::to_string(worst_a) + " " + std::to_string(worst_s) + " " + std::to_string(worst_c));
   EXPECT_LE(worst_a, 1.0);
   EXPECT_LE(worst_s, 1.0);
   EXPECT_LE(worst_c, 1.0);

@@ -10,7 +10,8 @@ inline hal::VisualScene aw101_scene(bool calm = false) {
   hal::VisualScene s;
   s.run_id = 7;
   hal::set_scene_name(s.scenario, "test");
-  s.sea = calm ? hal::VisualSceneSea{} : hal::VisualSceneSea{hal::SceneSpectrum::kJonswap, 20, 5, 42, 3.25, 9.7, 3.3, 210.0, 1.0, 0.5, 5.0};
+  s.sea = calm ? hal::VisualSceneSea{}
+               : hal::VisualSceneSea{hal::SceneSpectrum::kJonswap, 20, 5, 42, 3.25, 9.7, 3.3, 210.0, 1.0, 0.5, 5.0};
   s.ship = {135.0, 19.7, 5.0, {-55.0, 0.0, -6.0}, -12.0, 10.0, 8.5};
   s.heli.rotor_clockwise = true;
   s.heli.blade_count = 5;

@@ -80,8 +80,8 @@ class ViewerRender : public ::testing::Test {
   }
 
   // The world from the pilot's eye, fog off (visibility 1e7 m) unless given.
-  static std::vector<std::uint8_t> world(const hal::VisualFrame& f, const hal::VisualScene& s, Camera* cam_out = nullptr,
-                                         double visibility_m = 1e7) {
+  static std::vector<std::uint8_t> world(const hal::VisualFrame& f, const hal::VisualScene& s,
+                                         Camera* cam_out = nullptr, double visibility_m = 1e7) {
     g_gl->renderer->set_scene(s);
     g_gl->fb->bind();
     glClearColor(1, 0, 1, 1);
@@ -121,7 +121,8 @@ class ViewerRender : public ::testing::Test {
   }
 
   static void save(const std::vector<std::uint8_t>& img, const std::string& name) {
-    if (const char* dir = std::getenv("HSIM_VIEWER_SHOTS")) write_png((std::string(dir) + "/" + name + ".png").c_str(), kW, kH, img);
+    if (const char* dir = std::getenv("HSIM_VIEWER_SHOTS"))
+      write_png((std::string(dir) + "/" + name + ".png").c_str(), kW, kH, img);
   }
 
   // Least-squares line through (x, y): slope and intercept.
@@ -139,7 +140,8 @@ class ViewerRender : public ::testing::Test {
   }
 
   // Per column, the row where the brightness falls most from one pixel to the next (sky to sea).
-  static void horizon(const std::vector<std::uint8_t>& img, std::vector<double>& xs, std::vector<double>& ys, int x0, int x1) {
+  static void horizon(const std::vector<std::uint8_t>& img, std::vector<double>& xs, std::vector<double>& ys, int x0,
+                      int x1) {
     for (int x = x0; x < x1; x += 4) {
       double best = 0.0;
       int row = -1;

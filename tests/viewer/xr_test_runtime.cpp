@@ -79,10 +79,9 @@ XrQuaternionf quat(double yaw_deg, double pitch_deg, double roll_deg) {
     return std::array<double, 4>{std::cos(h), ax * std::sin(h), ay * std::sin(h), az * std::sin(h)};
   };
   const auto mul = [](std::array<double, 4> a, std::array<double, 4> b) {
-    return std::array<double, 4>{a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
-                                 a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
-                                 a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
-                                 a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0]};
+    return std::array<double, 4>{
+        a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3], a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
+        a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1], a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0]};
   };
   const auto r = mul(mul(q(0, 1, 0, yaw_deg), q(1, 0, 0, pitch_deg)), q(0, 0, -1, roll_deg));
   return {static_cast<float>(r[1]), static_cast<float>(r[2]), static_cast<float>(r[3]), static_cast<float>(r[0])};
@@ -105,7 +104,8 @@ void dump_eye(const char* name, const Swapchain& sc) {
   stbi_write_png((g.out + "/" + name + ".png").c_str(), sc.width, sc.height, 4, flipped.data(), static_cast<int>(row));
 }
 
-XRAPI_ATTR XrResult XRAPI_CALL enumerate_extensions(const char*, std::uint32_t cap, std::uint32_t* n, XrExtensionProperties* p) {
+XRAPI_ATTR XrResult XRAPI_CALL enumerate_extensions(const char*, std::uint32_t cap, std::uint32_t* n,
+                                                    XrExtensionProperties* p) {
   *n = 1;
   if (cap == 0) return XR_SUCCESS;
   std::strcpy(p[0].extensionName, "XR_KHR_opengl_enable");
@@ -114,7 +114,8 @@ XRAPI_ATTR XrResult XRAPI_CALL enumerate_extensions(const char*, std::uint32_t c
 }
 XRAPI_ATTR XrResult XRAPI_CALL create_instance(const XrInstanceCreateInfo* ci, XrInstance* out) {
   bool gl = false;
-  for (std::uint32_t i = 0; i < ci->enabledExtensionCount; ++i) gl |= std::strcmp(ci->enabledExtensionNames[i], "XR_KHR_opengl_enable") == 0;
+  for (std::uint32_t i = 0; i < ci->enabledExtensionCount; ++i)
+    gl |= std::strcmp(ci->enabledExtensionNames[i], "XR_KHR_opengl_enable") == 0;
   if (!gl) problem("instance without XR_KHR_opengl_enable");
   g.instance = true;
   if (const char* f = std::getenv("HSIM_XR_TEST_FRAMES")) g.frames_wanted = std::atoi(f);
@@ -187,8 +188,9 @@ XRAPI_ATTR XrResult XRAPI_CALL end_session(XrSession) {
   g.events.push_back(XR_SESSION_STATE_EXITING);
   return XR_SUCCESS;
 }
-XRAPI_ATTR XrResult XRAPI_CALL view_configuration_views(XrInstance, XrSystemId, XrViewConfigurationType, std::uint32_t cap,
-                                                       std::uint32_t* n, XrViewConfigurationView* v) {
+XRAPI_ATTR XrResult XRAPI_CALL view_configuration_views(XrInstance, XrSystemId, XrViewConfigurationType,
+                                                        std::uint32_t cap, std::uint32_t* n,
+                                                        XrViewConfigurationView* v) {
   *n = 2;
   for (std::uint32_t i = 0; i < cap && i < 2; ++i) {
     v[i].recommendedImageRectWidth = v[i].maxImageRectWidth = kEye;
@@ -219,7 +221,8 @@ XRAPI_ATTR XrResult XRAPI_CALL create_swapchain(XrSession, const XrSwapchainCrea
   glGenTextures(3, sc->textures.data());
   for (GLuint t : sc->textures) {
     glBindTexture(GL_TEXTURE_2D, t);
-    glTexImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(ci->format), sc->width, sc->height, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+    glTexImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(ci->format), sc->width, sc->height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                 nullptr);
   }
   g.swapchains.push_back(sc);
   *out = reinterpret_cast<XrSwapchain>(sc);
@@ -232,7 +235,8 @@ XRAPI_ATTR XrResult XRAPI_CALL destroy_swapchain(XrSwapchain s) {
   delete sc;
   return XR_SUCCESS;
 }
-XRAPI_ATTR XrResult XRAPI_CALL swapchain_images(XrSwapchain s, std::uint32_t cap, std::uint32_t* n, XrSwapchainImageBaseHeader* h) {
+XRAPI_ATTR XrResult XRAPI_CALL swapchain_images(XrSwapchain s, std::uint32_t cap, std::uint32_t* n,
+                                                XrSwapchainImageBaseHeader* h) {
   auto* sc = reinterpret_cast<Swapchain*>(s);
   *n = static_cast<std::uint32_t>(sc->textures.size());
   auto* img = reinterpret_cast<XrSwapchainImageOpenGLKHR*>(h);
@@ -300,8 +304,10 @@ XRAPI_ATTR XrResult XRAPI_CALL end_frame(XrSession, const XrFrameEndInfo* ei) {
       dump_eye("left", *reinterpret_cast<Swapchain*>(l->views[0].subImage.swapchain));
       dump_eye("right", *reinterpret_cast<Swapchain*>(l->views[1].subImage.swapchain));
       if (std::FILE* f = std::fopen((g.out + "/runtime.json").c_str(), "w")) {
-        std::fprintf(f, "{\"frames\": %d, \"problems\": \"%s\", \"left_x\": %.4f, \"right_x\": %.4f, \"fov_left\": %.4f}\n",
-                     g.frames, g.problems.c_str(), g.last_pose[0].position.x, g.last_pose[1].position.x, g.last_fov[0].angleLeft);
+        std::fprintf(
+            f, "{\"frames\": %d, \"problems\": \"%s\", \"left_x\": %.4f, \"right_x\": %.4f, \"fov_left\": %.4f}\n",
+            g.frames, g.problems.c_str(), g.last_pose[0].position.x, g.last_pose[1].position.x,
+            g.last_fov[0].angleLeft);
         std::fclose(f);
       }
     }
@@ -313,18 +319,32 @@ XRAPI_ATTR XrResult XRAPI_CALL end_frame(XrSession, const XrFrameEndInfo* ei) {
 const std::map<std::string, PFN_xrVoidFunction>& table() {
   static const std::map<std::string, PFN_xrVoidFunction> t = {
 #define F(name, fn) {name, reinterpret_cast<PFN_xrVoidFunction>(fn)}
-      F("xrEnumerateInstanceExtensionProperties", enumerate_extensions), F("xrCreateInstance", create_instance),
-      F("xrDestroyInstance", destroy_instance), F("xrGetInstanceProperties", instance_properties),
-      F("xrResultToString", result_to_string), F("xrGetSystem", get_system),
-      F("xrGetOpenGLGraphicsRequirementsKHR", gl_requirements), F("xrCreateSession", create_session),
-      F("xrDestroySession", destroy_session), F("xrPollEvent", poll_event), F("xrBeginSession", begin_session),
-      F("xrEndSession", end_session), F("xrEnumerateViewConfigurationViews", view_configuration_views),
-      F("xrCreateReferenceSpace", create_space), F("xrDestroySpace", destroy_space),
-      F("xrEnumerateSwapchainFormats", swapchain_formats), F("xrCreateSwapchain", create_swapchain),
-      F("xrDestroySwapchain", destroy_swapchain), F("xrEnumerateSwapchainImages", swapchain_images),
-      F("xrAcquireSwapchainImage", acquire), F("xrWaitSwapchainImage", wait_image),
-      F("xrReleaseSwapchainImage", release), F("xrWaitFrame", wait_frame), F("xrBeginFrame", begin_frame),
-      F("xrLocateViews", locate_views), F("xrEndFrame", end_frame),
+      F("xrEnumerateInstanceExtensionProperties", enumerate_extensions),
+      F("xrCreateInstance", create_instance),
+      F("xrDestroyInstance", destroy_instance),
+      F("xrGetInstanceProperties", instance_properties),
+      F("xrResultToString", result_to_string),
+      F("xrGetSystem", get_system),
+      F("xrGetOpenGLGraphicsRequirementsKHR", gl_requirements),
+      F("xrCreateSession", create_session),
+      F("xrDestroySession", destroy_session),
+      F("xrPollEvent", poll_event),
+      F("xrBeginSession", begin_session),
+      F("xrEndSession", end_session),
+      F("xrEnumerateViewConfigurationViews", view_configuration_views),
+      F("xrCreateReferenceSpace", create_space),
+      F("xrDestroySpace", destroy_space),
+      F("xrEnumerateSwapchainFormats", swapchain_formats),
+      F("xrCreateSwapchain", create_swapchain),
+      F("xrDestroySwapchain", destroy_swapchain),
+      F("xrEnumerateSwapchainImages", swapchain_images),
+      F("xrAcquireSwapchainImage", acquire),
+      F("xrWaitSwapchainImage", wait_image),
+      F("xrReleaseSwapchainImage", release),
+      F("xrWaitFrame", wait_frame),
+      F("xrBeginFrame", begin_frame),
+      F("xrLocateViews", locate_views),
+      F("xrEndFrame", end_frame),
 #undef F
   };
   return t;

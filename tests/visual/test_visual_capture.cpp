@@ -66,17 +66,29 @@ std::uint16_t be16(const unsigned char* p) { return static_cast<std::uint16_t>((
 std::vector<Datagram> read_pcap(const std::string& path, std::string& why) {
   const std::string s = slurp(path);
   std::vector<Datagram> out;
-  if (s.size() < 24) { why = "capture file too short"; return out; }
+  if (s.size() < 24) {
+    why = "capture file too short";
+    return out;
+  }
   std::uint32_t magic;
   std::memcpy(&magic, s.data(), 4);
   const bool swap = magic == 0xd4c3b2a1u || magic == 0x4d3cb2a1u;
-  if (!swap && magic != 0xa1b2c3d4u && magic != 0xa1b23c4du) { why = "not a pcap file"; return out; }
+  if (!swap && magic != 0xa1b2c3d4u && magic != 0xa1b23c4du) {
+    why = "not a pcap file";
+    return out;
+  }
   const std::uint32_t link = rd32(s, 20, swap);
   std::size_t l2 = 0;
-  if (link == 1) l2 = 14;
-  else if (link == 113) l2 = 16;
-  else if (link == 276) l2 = 20;
-  else { why = "unsupported link type " + std::to_string(link); return out; }
+  if (link == 1)
+    l2 = 14;
+  else if (link == 113)
+    l2 = 16;
+  else if (link == 276)
+    l2 = 20;
+  else {
+    why = "unsupported link type " + std::to_string(link);
+    return out;
+  }
   for (std::size_t o = 24; o + 16 <= s.size();) {
     const std::uint32_t incl = rd32(s, o + 8, swap);
     const auto* p = reinterpret_cast<const unsigned char*>(s.data() + o + 16);
@@ -125,7 +137,8 @@ VisualFrame frame_n(std::uint64_t n) {
 
 TEST(VisualCapture, CapturedPayloadsDecodeToTheFramesSent) {
   const std::string tcpdump = find_tool("tcpdump");
-  if (tcpdump.empty()) GTEST_SKIP() << "tcpdump is not installed (Debian package tcpdump; scripts/dev deps installs it)";
+  if (tcpdump.empty())
+    GTEST_SKIP() << "tcpdump is not installed (Debian package tcpdump; scripts/dev deps installs it)";
 
   UdpReceiver hs, fg, xp;  // listening, so the kernel sends no ICMP errors
   ASSERT_TRUE(hs.ok() && fg.ok() && xp.ok());
@@ -134,14 +147,15 @@ TEST(VisualCapture, CapturedPayloadsDecodeToTheFramesSent) {
   const std::string dir = dir_template;
   const std::string pcap = dir + "/visual.pcap";
   const std::string err = dir + "/tcpdump.err";
-  const std::string filter = "udp and (dst port " + std::to_string(hs.port()) + " or dst port " + std::to_string(fg.port()) +
-                             " or dst port " + std::to_string(xp.port()) + ")";
+  const std::string filter = "udp and (dst port " + std::to_string(hs.port()) + " or dst port " +
+                             std::to_string(fg.port()) + " or dst port " + std::to_string(xp.port()) + ")";
   // Per frame: hsim-visual, FGNetFDM, VEHX heli, VEHX ship, 4 DREF values;
   // frame 0 also the 2 X-Plane overrides. tcpdump exits after that many.
   constexpr std::uint64_t kFrames = 50;
   const std::uint64_t expected_packets = kFrames * 8 + 2;
-  std::vector<std::string> args = {tcpdump, "-i", "lo", "-n", "--immediate-mode", "-U", "-s", "2048",
-                                   "-c", std::to_string(expected_packets), "-w", pcap};
+  std::vector<std::string> args = {tcpdump, "-i", "lo",   "-n", "--immediate-mode",
+                                   "-U",    "-s", "2048", "-c", std::to_string(expected_packets),
+                                   "-w",    pcap};
   if (::geteuid() == 0) args.insert(args.end(), {"-Z", "root"});  // keep write access to the root-owned temp dir
   args.push_back(filter);
   std::vector<char*> argv;
@@ -262,8 +276,9 @@ TEST(VisualCapture, CapturedPayloadsDecodeToTheFramesSent) {
   // Python reading of docs/hsim-visual.md and of the pcap format).
   if (::access("/usr/bin/python3", X_OK) == 0) {
     const std::string json = dir + "/dump.json";
-    const std::string cmd = "/usr/bin/python3 " + std::string(HSIM_SOURCE_DIR) + "/tools/visual/hsim-visual-dump --pcap " +
-                            pcap + " --port " + std::to_string(hs.port()) + " --json > " + json + " 2>/dev/null";
+    const std::string cmd = "/usr/bin/python3 " + std::string(HSIM_SOURCE_DIR) +
+                            "/tools/visual/hsim-visual-dump --pcap " + pcap + " --port " + std::to_string(hs.port()) +
+                            " --json > " + json + " 2>/dev/null";
     EXPECT_EQ(std::system(cmd.c_str()), 0);
     std::istringstream lines(slurp(json));
     std::string l;

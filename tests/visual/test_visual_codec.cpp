@@ -30,18 +30,15 @@ constexpr const char* kFgNetFdmHex =
     "000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000"
     "00000000000000000000000000000000000000030000000000000000000000003f8000003f8000003f80000000000000"
     "00000000000000000000000000000000000000006a379a0c00000000000000003dcccccd000000000000000000000000"
-    "be4ccccd3e4ccccd3d4ccccd000000000000000000000000"
-    ;
+    "be4ccccd3e4ccccd3d4ccccd000000000000000000000000";
 constexpr const char* kFgMpShipHex =
     "464746530001000100000007000000e800000000000000004652454d4d0000004d6f64656c732f53686970732f667269"
     "676174652e786d6c00000000000000000000000000000000000000000000000000000000000000000000000000000000"
     "000000000000000000000000000000000000000000000000000000000000000040290000000000000000000000000000"
     "414f3a524857c7c4c115d09295ad2b1d41528c28a5ae67d6bf857b81c00f287a3e9d608740c00000000000003dcccccd"
-    "3c2dc750bb67b46a0000000000000000000000000000000000000000000000000000000000000000"
-    ;
+    "3c2dc750bb67b46a0000000000000000000000000000000000000000000000000000000000000000";
 constexpr const char* kVehxHex =
-    "564548580000000000000000000000494000000000000014c00000000000803e400000b4425dad92bf5dad123f"
-    ;
+    "564548580000000000000000000000494000000000000014c00000000000803e400000b4425dad92bf5dad123f";
 constexpr const char* kDrefHex =
     "44524546000000803f73696d2f6f7065726174696f6e2f6f766572726964652f6f766572726964655f706c616e657061"
     "74685b305d00202020202020202020202020202020202020202020202020202020202020202020202020202020202020"
@@ -53,8 +50,7 @@ constexpr const char* kDrefHex =
     "202020202020202020202020202020202020202020202020202020202020202020202020202020202020202020202020"
     "202020202020202020202020202020202020202020202020202020202020202020202020202020202020202020202020"
     "202020202020202020202020202020202020202020202020202020202020202020202020202020202020202020202020"
-    "2020202020202020202020202020202020202020202020202020202020"
-    ;
+    "2020202020202020202020202020202020202020202020202020202020";
 constexpr const char* kHsimVisualHex =
     "485356460200b0022a00000000000000d20400000000000000000000000029400903000000000000ce04000000000000"
     "00ca9a3b0000000040d79d3b00000000f04902000000000080e4a03b00000000d0a7a13b00000000206ba23b00000000"
@@ -70,9 +66,7 @@ constexpr const char* kHsimVisualHex =
     "7b14ae47e17a843f7b14ae47e17a743f000000000000000000000000001073400000000000a0694000000000000020c0"
     "cdcccccccccc104033333333333311409a9999999999c93f00000000000025400000000000803640000000000000f83f"
     "d7a3703d0ad7e33fb81e85eb51b89e3f7b14ae47e17a843f00000000000012400000000000c06940000000000000f03f"
-    "030000000000000000002083e68dda41"
-    ;
-
+    "030000000000000000002083e68dda41";
 
 std::string hex(std::span<const std::byte> b) {
   static const char* d = "0123456789abcdef";
@@ -169,8 +163,8 @@ TEST(VisualCodec, FgNetFdmGolden) {
   EXPECT_EQ(pose.altitude_m, 30.5);
   EXPECT_EQ(pose.psi_rad, static_cast<float>(1.5707963267948966));
   EXPECT_EQ(pose.agl_m, 22.5f);
-  EXPECT_EQ(pose.tag, 42u);                 // the frame's seq, which FlightGear echoes
-  EXPECT_EQ(pose.cur_time, 1782028812u);    // 2026-06-21T08:00:12Z
+  EXPECT_EQ(pose.tag, 42u);               // the frame's seq, which FlightGear echoes
+  EXPECT_EQ(pose.cur_time, 1782028812u);  // 2026-06-21T08:00:12Z
   static_assert(fg_frame_tag(42) == 42u && fg_frame_tag((1ull << 24) + 5) == 5u);
   auto v25 = b;
   v25[3] = std::byte{25};  // another version: rejected, as FlightGear's native_fdm.cxx does
@@ -261,7 +255,9 @@ TEST(VisualCodec, HsimVisualDecoderSurvivesArbitraryBytes) {
   int ok = 0;
   for (int round = 0; round < 2000; ++round) {
     for (auto& c : b) {
-      x ^= x << 13; x ^= x >> 7; x ^= x << 17;  // xorshift64
+      x ^= x << 13;
+      x ^= x >> 7;
+      x ^= x << 17;  // xorshift64
       c = static_cast<std::byte>(x);
     }
     if (round % 2 == 0) {  // half of them with a valid header, so the body is decoded too
@@ -303,7 +299,8 @@ TEST(VisualGeodesy, FlatEarthUsesTheRadiiOfCurvature) {
   // At 60 deg the east scale shrinks by cos(lat): 1 deg of longitude = pi/180 (R_N + h) cos lat.
   const double lat = std::numbers::pi / 3;
   const double rn = 6378137.0 / std::sqrt(1.0 - 0.00669437999014 * std::sin(lat) * std::sin(lat));
-  const Geodetic g2 = geodetic_from_ned({lat, 0.1, 10.0}, {0.0, std::numbers::pi / 180 * (rn + 10.0) * std::cos(lat), 0.0});
+  const Geodetic g2 =
+      geodetic_from_ned({lat, 0.1, 10.0}, {0.0, std::numbers::pi / 180 * (rn + 10.0) * std::cos(lat), 0.0});
   EXPECT_NEAR(g2.longitude_rad, 0.1 + std::numbers::pi / 180, 1e-12);
 }
 
@@ -366,7 +363,7 @@ TEST(VisualGeodesy, CompleteFrameFillsDerivedFields) {
   EXPECT_DOUBLE_EQ(f.heli.latitude_rad, 0.5);
   EXPECT_DOUBLE_EQ(f.heli.altitude_m, 20.0);
   EXPECT_DOUBLE_EQ(f.hud.vertical_speed_mps, -1.0);
-  EXPECT_DOUBLE_EQ(f.hud.distance_to_spot_m, 50.0);                       // 3-4-5 triangle
+  EXPECT_DOUBLE_EQ(f.hud.distance_to_spot_m, 50.0);                        // 3-4-5 triangle
   EXPECT_NEAR(f.hud.bearing_to_spot_rad, std::atan2(40.0, -30.0), 1e-15);  // south-east, about 126.87 deg
 }
 

@@ -63,13 +63,18 @@ std::string error_of(const std::string& text) {
 }
 
 TEST(VisualConfig, ErrorsNameTheFileLineAndKey) {
-  EXPECT_EQ(error_of("[visual]\n[[visual.destination]]\nprotocol = \"fgfs\"\n").rfind("rig.toml:3: visual.destination[0].protocol", 0), 0u)
+  EXPECT_EQ(error_of("[visual]\n[[visual.destination]]\nprotocol = \"fgfs\"\n")
+                .rfind("rig.toml:3: visual.destination[0].protocol", 0),
+            0u)
       << error_of("[visual]\n[[visual.destination]]\nprotocol = \"fgfs\"\n");
-  EXPECT_NE(error_of("[visual]\n[[visual.destination]]\nprotocol = \"xplane\"\nhost = \"xp.local\"\n").find("numeric IPv4"),
-            std::string::npos);
-  EXPECT_NE(error_of("[visual]\n[[visual.destination]]\nprotocol = \"flightgear-ship\"\n[visual.flightgear]\nship_model = \"\"\n")
-                .find("rig.toml:5: visual.flightgear.ship_model"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of("[visual]\n[[visual.destination]]\nprotocol = \"xplane\"\nhost = \"xp.local\"\n").find("numeric IPv4"),
+      std::string::npos);
+  EXPECT_NE(
+      error_of(
+          "[visual]\n[[visual.destination]]\nprotocol = \"flightgear-ship\"\n[visual.flightgear]\nship_model = \"\"\n")
+          .find("rig.toml:5: visual.flightgear.ship_model"),
+      std::string::npos);
   EXPECT_NE(error_of("[visual]\nport = 5600\n").find("visual.port"), std::string::npos);  // unknown key
   EXPECT_NE(error_of("[visual]\n[visual.flightgear]\nship_callsign = \"TOOLONGCS\"\n").find("1..7"), std::string::npos);
 }
@@ -82,17 +87,20 @@ TEST(VisualConfig, PlaceAndTimeComeFromTheScenarioUnlessTheRigGivesThem) {
   EXPECT_FALSE(c.utc_s.has_value());
   // Offsets other than Z are UTC plus the offset.
   const Document site = Document::from_string(
-      "[visual]\norigin_latitude_deg = 43.1\norigin_longitude_deg = 5.9\nutc = 2026-06-21T10:00:00+02:00\n", "rig.toml");
+      "[visual]\norigin_latitude_deg = 43.1\norigin_longitude_deg = 5.9\nutc = 2026-06-21T10:00:00+02:00\n",
+      "rig.toml");
   const auto s = read_visual(site.root().section("visual"));
   site.finish();
   EXPECT_DOUBLE_EQ(*s.origin_latitude_deg, 43.1);
   EXPECT_DOUBLE_EQ(*s.utc_s, 1782028800.0);  // 2026-06-21T08:00:00Z
   // Half an origin, a time of day without a date or offset: file:line: key: reason.
-  EXPECT_NE(error_of("[visual]\norigin_latitude_deg = 43.1\n")
-                .find("rig.toml:2: visual.origin_latitude_deg: give origin_latitude_deg and origin_longitude_deg together"),
-            std::string::npos)
+  EXPECT_NE(
+      error_of("[visual]\norigin_latitude_deg = 43.1\n")
+          .find("rig.toml:2: visual.origin_latitude_deg: give origin_latitude_deg and origin_longitude_deg together"),
+      std::string::npos)
       << error_of("[visual]\norigin_latitude_deg = 43.1\n");
-  EXPECT_NE(error_of("[visual]\nutc = 2026-06-21T08:00:00\n").find("rig.toml:2: visual.utc: must be a TOML date-time with a UTC offset"),
+  EXPECT_NE(error_of("[visual]\nutc = 2026-06-21T08:00:00\n")
+                .find("rig.toml:2: visual.utc: must be a TOML date-time with a UTC offset"),
             std::string::npos)
       << error_of("[visual]\nutc = 2026-06-21T08:00:00\n");
   EXPECT_NE(error_of("[visual]\nutc = \"08:00\"\n").find("(got a string)"), std::string::npos);
@@ -100,7 +108,8 @@ TEST(VisualConfig, PlaceAndTimeComeFromTheScenarioUnlessTheRigGivesThem) {
 
 TEST(VisualConfig, TheShipGoesToFlightGearWithAnInstalledModelByDefault) {
   // Debian's flightgear-data-models installs this frigate (with a flight deck) under FG_ROOT.
-  const Document doc = Document::from_string("[visual]\n[[visual.destination]]\nprotocol = \"flightgear-ship\"\n", "rig.toml");
+  const Document doc =
+      Document::from_string("[visual]\n[[visual.destination]]\nprotocol = \"flightgear-ship\"\n", "rig.toml");
   const auto c = read_visual(doc.root().section("visual"));
   doc.finish();
   EXPECT_EQ(c.fg_ship_model, "Models/Maritime/Military/OliverPerryFFG.xml");

@@ -34,8 +34,8 @@ TEST(VisualDumpTool, DecodesWhatTheLinkSends) {
   const int out_fd = ::mkstemp(out_template);
   ASSERT_GE(out_fd, 0);
   ::close(out_fd);
-  std::vector<std::string> args = {"/usr/bin/python3", tool, "--host", "127.0.0.1", "--port", std::to_string(port),
-                                   "--count", "5", "--json", "--timeout-s", "10"};
+  std::vector<std::string> args = {"/usr/bin/python3", tool, "--host", "127.0.0.1",   "--port", std::to_string(port),
+                                   "--count",          "5",  "--json", "--timeout-s", "10"};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);

@@ -63,7 +63,8 @@ TEST(VisualLatency, EachCauseIsTheLargestInterval) {
   Chain ss{T0 - 1000, T0, 300'000, T0 + 300'000, T0 + 310'000, T0 + 2'810'000};
   EXPECT_EQ(m.add(frame(ss), ss.send_end).cause, LatencyCause::kSlowSend);
   EXPECT_EQ(m.violations(), 4u);
-  for (auto c : {LatencyCause::kLongStep, LatencyCause::kPreemption, LatencyCause::kLateRelease, LatencyCause::kSlowSend})
+  for (auto c :
+       {LatencyCause::kLongStep, LatencyCause::kPreemption, LatencyCause::kLateRelease, LatencyCause::kSlowSend})
     EXPECT_EQ(m.violations_by(c), 1u) << to_string(c);
   EXPECT_EQ(m.worst_latency_ns(), 2'860'000);
   // Parts over the four frames: step CPU 2.7 + 0.3 + 0.3 + 0.3 ms, mean 0.9 ms; max 2.7 ms.
@@ -106,8 +107,14 @@ TEST(VisualLatency, DecimationPhaseIsReportedSeparately) {
   // Visual every 6 ticks; a sample first read 0..5 ticks before the visual tick.
   LatencyMonitor m(kDt);
   for (std::uint64_t k = 0; k < 6; ++k) {
-    Chain c{T0 - 100'000 - static_cast<std::int64_t>(k) * kDt, T0, 300'000, T0 + 300'000, T0 + 310'000, T0 + 400'000,
-            600, 600 - k};
+    Chain c{T0 - 100'000 - static_cast<std::int64_t>(k) * kDt,
+            T0,
+            300'000,
+            T0 + 300'000,
+            T0 + 310'000,
+            T0 + 400'000,
+            600,
+            600 - k};
     const LatencyFrame r = m.add(frame(c), c.send_end);
     EXPECT_EQ(r.phase_ticks, k);
     EXPECT_EQ(r.latency_ns, 400'000);  // the decimation wait is not stick-to-display latency...

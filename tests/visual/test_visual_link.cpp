@@ -139,7 +139,7 @@ TEST(VisualLink, XPlaneKeepsTheScenariosClock) {
   VisualFrame f = frame_n(0);
   f.utc_s = 1782028812.5;  // 2026-06-21T08:00:12.5Z: day 171 of the year (1 January = 0), 28812.5 s
   link.send(f);
-  link.send(frame_n(1));   // not an override frame: no clock
+  link.send(frame_n(1));  // not an override frame: no clock
   std::map<std::string, std::vector<float>> drefs;
   for (auto d = xp.receive(); !d.empty(); d = xp.receive(100)) {
     if (d.size() != kXPlaneDrefBytes) continue;
@@ -234,7 +234,8 @@ TEST(VisualLink, ConstructionRejectsBadDestinations) {
   };
   const std::size_t before = open_fds();
   VisualLinkConfig two;
-  two.destinations = {{VisualProtocol::kHsimVisual, "127.0.0.1", 5600}, {VisualProtocol::kHsimVisual, "not-an-ip", 5600}};
+  two.destinations = {{VisualProtocol::kHsimVisual, "127.0.0.1", 5600},
+                      {VisualProtocol::kHsimVisual, "not-an-ip", 5600}};
   EXPECT_THROW(VisualLink{two}, VisualLinkError);
   EXPECT_EQ(open_fds(), before);
   VisualProtocol p{};

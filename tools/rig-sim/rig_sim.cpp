@@ -100,11 +100,13 @@ int main(int argc, char** argv) {
   std::vector<double> pilot_force{0.0, 0.0, 0.0, 0.0};
   double pilot_from_s = 0.0;
   std::uint32_t pilot_buttons = 0;
-  app.add_option("--pilot-force-N", pilot_force, "loader: the pilot's force on each axis (lon, lat, collective, pedals), N")
+  app.add_option("--pilot-force-N", pilot_force,
+                 "loader: the pilot's force on each axis (lon, lat, collective, pedals), N")
       ->expected(4);
   app.add_option("--pilot-buttons", pilot_buttons,
                  "loader: report buttons held by the pilot (bit 0 trim release, 1-4 beep fwd/aft/left/right)");
-  app.add_option("--pilot-from-s", pilot_from_s, "loader: the pilot's force and buttons start this long after the first host packet");
+  app.add_option("--pilot-from-s", pilot_from_s,
+                 "loader: the pilot's force and buttons start this long after the first host packet");
   CLI11_PARSE(app, argc, argv);
 
   hsim::motion::MotionParams mp = hsim::motion::default_motion_params();
@@ -148,8 +150,10 @@ int main(int argc, char** argv) {
     }
   }
   if (hosts.empty() && bind.rfind("127.", 0) != 0) {
-    std::fprintf(stderr, "rig-sim: note: bound to %s but no --host given: only loopback sources are taken "
-                         "(give --host with the address hsim runs on)\n", bind.c_str());
+    std::fprintf(stderr,
+                 "rig-sim: note: bound to %s but no --host given: only loopback sources are taken "
+                 "(give --host with the address hsim runs on)\n",
+                 bind.c_str());
   }
   hsim::hal::UdpEndpoint control_sock;
   if (control_port >= 0) {
@@ -184,10 +188,11 @@ int main(int argc, char** argv) {
   std::uint32_t loader_ack = 0, report_seq = 0;
   std::int64_t loader_lost_ns = 0, last_report_ns = 0, loader_first_ns = 0;
 
-  line(fmt::format(R"({{"type":"start","t_ns":{},"motion_port":{},"loader_port":{},"control_port":{},"min_length_m":{:.7f},"max_length_m":{:.7f},"v_max_mps":{},"a_max_mps2":{},"park_length_m":{:.7f},"timeout_ms":{},"rate_hz":{}}})",
-                   now_ns(), motion_sock.local_port(), loader_sock.local_port(),
-                   control_sock.fd() >= 0 ? static_cast<int>(control_sock.local_port()) : -1, lim.lo, lim.hi, lim.v_max,
-                   lim.a_max, park[0], timeout_ms, rate_hz));
+  line(fmt::format(
+      R"({{"type":"start","t_ns":{},"motion_port":{},"loader_port":{},"control_port":{},"min_length_m":{:.7f},"max_length_m":{:.7f},"v_max_mps":{},"a_max_mps2":{},"park_length_m":{:.7f},"timeout_ms":{},"rate_hz":{}}})",
+      now_ns(), motion_sock.local_port(), loader_sock.local_port(),
+      control_sock.fd() >= 0 ? static_cast<int>(control_sock.local_port()) : -1, lim.lo, lim.hi, lim.v_max, lim.a_max,
+      park[0], timeout_ms, rate_hz));
   // Faults requested on the control port.
   std::int64_t motion_silent_until = 0, loader_silent_until = 0;
   bool loader_nan_next = false;
@@ -258,8 +263,7 @@ int main(int argc, char** argv) {
                          hsim::motion::to_string(hs)));
       }
       if (latched_after_loss && (hs == hsim::motion::SafetyState::kStandby ||
-                                 hs == hsim::motion::SafetyState::kEngaging ||
-                                 hs == hsim::motion::SafetyState::kOff)) {
+                                 hs == hsim::motion::SafetyState::kEngaging || hs == hsim::motion::SafetyState::kOff)) {
         latched_after_loss = false;
         line(fmt::format(R"({{"type":"event","t_ns":{},"event":"unlatched","host_state":{}}})", t, d.state));
       }
@@ -285,7 +289,7 @@ int main(int argc, char** argv) {
     const hsim::motion::Lengths& l = shaper.step(target, lim, dt);
     if (answer && t >= motion_silent_until) {
       hsim::hal::PlatformStatus st;
-      st.mode = mode == RigMode::kFollowing  ? hsim::hal::PlatformMode::kFollowing
+      st.mode = mode == RigMode::kFollowing ? hsim::hal::PlatformMode::kFollowing
                 : mode == RigMode::kParking ? hsim::hal::PlatformMode::kParking
                                             : hsim::hal::PlatformMode::kParked;
       st.seq = ++status_seq;
@@ -325,7 +329,8 @@ int main(int argc, char** argv) {
         loader_ack = c.seq;
         for (std::size_t i = 0; i < hsim::loading::kAxisCount; ++i) {
           const auto& a = c.axis[i];
-          feel.axis(static_cast<hsim::loading::Axis>(i)).set_feel(a.gradient_N_per_m, a.breakout_N, a.friction_N, a.damping_Ns_per_m);
+          feel.axis(static_cast<hsim::loading::Axis>(i))
+              .set_feel(a.gradient_N_per_m, a.breakout_N, a.friction_N, a.damping_Ns_per_m);
           host_trim[i] = a.trim_m;
           force_offset[i] = a.force_offset_N;
         }
@@ -372,7 +377,8 @@ int main(int argc, char** argv) {
       r.seq = ++report_seq;
       r.ack_seq = loader_ack;
       r.time_ns = t;
-      r.status = (loader_holding ? hsim::hal::kLoaderStatusHolding : 0u) | (loader_passive ? hsim::hal::kLoaderStatusPassive : 0u);
+      r.status = (loader_holding ? hsim::hal::kLoaderStatusHolding : 0u) |
+                 (loader_passive ? hsim::hal::kLoaderStatusPassive : 0u);
       r.buttons = pilot_on ? pilot_buttons : 0u;
       for (std::size_t i = 0; i < hsim::loading::kAxisCount; ++i) {
         r.axis[i].position_m = loader_nan_next ? std::nanf("") : static_cast<float>(fo[i].position_m);
@@ -389,20 +395,23 @@ int main(int argc, char** argv) {
     if (++k % std::max<std::int64_t>(1, static_cast<std::int64_t>(rate_hz / 100.0)) == 0) {
       max_v = std::max(max_v, win_v);
       max_a = std::max(max_a, win_a);
-      line(fmt::format(R"({{"type":"sample","t_ns":{},"mode":"{}","length_m":{},"v_max_mps":{:.6f},"a_max_mps2":{:.6f},"rx_age_ms":{:.3f},"loader_position_m":[{:.6f},{:.6f},{:.6f},{:.6f}],"loader_trim_m":[{:.6f},{:.6f},{:.6f},{:.6f}],"loader_holding":{},"loader_passive":{}}})",
-                       t, name(mode), arr6(l), win_v, win_a,
-                       motion_link.ever_seen() ? static_cast<double>(motion_link.age_ns(t)) * 1e-6 : -1.0,
-                       fo[0].position_m, fo[1].position_m, fo[2].position_m, fo[3].position_m, fo[0].trim_m,
-                       fo[1].trim_m, fo[2].trim_m, fo[3].trim_m, loader_holding, loader_passive));
+      line(fmt::format(
+          R"({{"type":"sample","t_ns":{},"mode":"{}","length_m":{},"v_max_mps":{:.6f},"a_max_mps2":{:.6f},"rx_age_ms":{:.3f},"loader_position_m":[{:.6f},{:.6f},{:.6f},{:.6f}],"loader_trim_m":[{:.6f},{:.6f},{:.6f},{:.6f}],"loader_holding":{},"loader_passive":{}}})",
+          t, name(mode), arr6(l), win_v, win_a,
+          motion_link.ever_seen() ? static_cast<double>(motion_link.age_ns(t)) * 1e-6 : -1.0, fo[0].position_m,
+          fo[1].position_m, fo[2].position_m, fo[3].position_m, fo[0].trim_m, fo[1].trim_m, fo[2].trim_m, fo[3].trim_m,
+          loader_holding, loader_passive));
       win_v = win_a = 0.0;
     }
     if (duration_s > 0.0 && static_cast<double>(t - t0) * 1e-9 >= duration_s) break;
   }
   max_v = std::max(max_v, win_v);
   max_a = std::max(max_a, win_a);
-  line(fmt::format(R"({{"type":"summary","t_ns":{},"datagrams":{},"statuses_sent":{},"lost":{},"rejected":{},"motion_rejected_peer":{},"loader_rejected_peer":{},"out_of_stroke_commands":{},"parks":{},"max_v_mps":{:.6f},"max_a_mps2":{:.6f},"min_length_m":{:.7f},"max_length_m":{:.7f},"final_length_m":{},"mode":"{}"}})",
-                   now_ns(), datagrams, statuses_sent, motion_link.lost(), motion_link.stale_rejected(), motion_sock.rejected(), loader_sock.rejected(), out_of_stroke_cmds, parks,
-                   max_v, max_a, min_len, max_len, arr6(shaper.position()), name(mode)));
+  line(fmt::format(
+      R"({{"type":"summary","t_ns":{},"datagrams":{},"statuses_sent":{},"lost":{},"rejected":{},"motion_rejected_peer":{},"loader_rejected_peer":{},"out_of_stroke_commands":{},"parks":{},"max_v_mps":{:.6f},"max_a_mps2":{:.6f},"min_length_m":{:.7f},"max_length_m":{:.7f},"final_length_m":{},"mode":"{}"}})",
+      now_ns(), datagrams, statuses_sent, motion_link.lost(), motion_link.stale_rejected(), motion_sock.rejected(),
+      loader_sock.rejected(), out_of_stroke_cmds, parks, max_v, max_a, min_len, max_len, arr6(shaper.position()),
+      name(mode)));
   if (log != stdout) std::fclose(log);
   return 0;
 }

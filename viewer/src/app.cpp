@@ -49,7 +49,8 @@ class HeadTracker {
     a.sin_port = htons(static_cast<std::uint16_t>(port));
     a.sin_addr.s_addr = htonl(INADDR_ANY);
     if (fd_ < 0 || ::bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-      throw LinkError(fmt::format("hsim view: cannot listen for the head tracker on port {}: {}", port, std::strerror(errno)));
+      throw LinkError(
+          fmt::format("hsim view: cannot listen for the head tracker on port {}: {}", port, std::strerror(errno)));
     }
   }
   ~HeadTracker() {
@@ -64,8 +65,10 @@ class HeadTracker {
     for (;;) {
       const ssize_t n = ::recv(fd_, buf.data(), buf.size(), MSG_DONTWAIT);
       if (n < 0) return;
-      if (decode_opentrack(buf.data(), static_cast<std::size_t>(n), pose)) ++poses_;
-      else ++rejected_;
+      if (decode_opentrack(buf.data(), static_cast<std::size_t>(n), pose))
+        ++poses_;
+      else
+        ++rejected_;
     }
   }
   std::uint64_t poses() const { return poses_; }
@@ -85,15 +88,18 @@ struct Chain {
 };
 
 nlohmann::json stats(const rt::Histogram<Chain::kBins>& h) {
-  return {{"count", h.count()}, {"p50_us", h.percentile_us(0.5)}, {"p99_us", h.percentile_us(0.99)},
+  return {{"count", h.count()},
+          {"p50_us", h.percentile_us(0.5)},
+          {"p99_us", h.percentile_us(0.99)},
           {"max_us", static_cast<double>(h.max_ns()) * 1e-3}};
 }
 
 void scene_line(const hal::VisualScene& s, const SeaSurface& sea) {
-  std::cerr << fmt::format("hsim view: scene {} revision {}: {}, {}, {}; sea Hs {:.2f} m Tp {:.1f} s, {} of {} components drawn ({:.0f} % of the variance)\n",
-                           s.run_id, s.revision, hal::scene_name(s.scenario), hal::scene_name(s.aircraft),
-                           hal::scene_name(s.ship_name), s.sea.hs_m, s.sea.tp_s, sea.size(), sea.sea().size(),
-                           sea.variance_fraction() * 100.0);
+  std::cerr << fmt::format(
+      "hsim view: scene {} revision {}: {}, {}, {}; sea Hs {:.2f} m Tp {:.1f} s, {} of {} components drawn ({:.0f} % "
+      "of the variance)\n",
+      s.run_id, s.revision, hal::scene_name(s.scenario), hal::scene_name(s.aircraft), hal::scene_name(s.ship_name),
+      s.sea.hs_m, s.sea.tp_s, sea.size(), sea.sea().size(), sea.variance_fraction() * 100.0);
 }
 
 }  // namespace
@@ -114,8 +120,10 @@ int run_viewer(const ViewerOptions& o) {
   SDL_GL_SetAttribute(SDL_GL_CONTEXT_PROFILE_MASK, SDL_GL_CONTEXT_PROFILE_CORE);
   SDL_GL_SetAttribute(SDL_GL_DOUBLEBUFFER, 1);
   SDL_GL_SetAttribute(SDL_GL_DEPTH_SIZE, 24);
-  const Uint32 flags = SDL_WINDOW_OPENGL | SDL_WINDOW_RESIZABLE | (o.fullscreen ? static_cast<Uint32>(SDL_WINDOW_FULLSCREEN_DESKTOP) : 0u);
-  SDL_Window* win = SDL_CreateWindow("hsim view", SDL_WINDOWPOS_CENTERED, SDL_WINDOWPOS_CENTERED, o.width, o.height, flags);
+  const Uint32 flags = SDL_WINDOW_OPENGL | SDL_WINDOW_RESIZABLE |
+                       (o.fullscreen ? static_cast<Uint32>(SDL_WINDOW_FULLSCREEN_DESKTOP) : 0u);
+  SDL_Window* win =
+      SDL_CreateWindow("hsim view", SDL_WINDOWPOS_CENTERED, SDL_WINDOWPOS_CENTERED, o.width, o.height, flags);
   SDL_GLContext ctx = win != nullptr ? SDL_GL_CreateContext(win) : nullptr;
   if (ctx == nullptr) {
     std::cerr << fmt::format("hsim view: no OpenGL 3.3 core context ({})\n", SDL_GetError());
@@ -144,7 +152,8 @@ int run_viewer(const ViewerOptions& o) {
   if (o.xr) {
     std::string why;
     xr = XrStereo::open(win, why);
-    xr_note = xr ? fmt::format("stereo on the headset of OpenXR runtime {}; the window mirrors the cockpit view", xr->runtime())
+    xr_note = xr ? fmt::format("stereo on the headset of OpenXR runtime {}; the window mirrors the cockpit view",
+                               xr->runtime())
                  : fmt::format("{}: showing the desktop window", why);
     std::cerr << "hsim view --xr: " << xr_note << "\n";
   }
@@ -169,13 +178,20 @@ int run_viewer(const ViewerOptions& o) {
     if (!o.frame_log.empty()) {
       frame_log = std::fopen(o.frame_log.c_str(), "w");
       if (frame_log == nullptr) throw LinkError("hsim view: cannot write the frame log " + o.frame_log);
-      std::fputs("seq,tick,inceptor_seq,inceptor_rx_ns,dynamics_read_ns,visual_send_ns,viewer_rx_ns,drawn_ns,swap_ns\n", frame_log);
+      std::fputs("seq,tick,inceptor_seq,inceptor_rx_ns,dynamics_read_ns,visual_send_ns,viewer_rx_ns,drawn_ns,swap_ns\n",
+                 frame_log);
     }
     const std::string driver = SDL_GetCurrentVideoDriver() != nullptr ? SDL_GetCurrentVideoDriver() : "?";
     if (driver == "offscreen" || driver == "dummy") {
-      std::cerr << fmt::format("hsim view: no display (SDL video driver \"{}\"): drawing offscreen, nothing is shown; set DISPLAY\n", driver);
+      std::cerr << fmt::format(
+          "hsim view: no display (SDL video driver \"{}\"): drawing offscreen, nothing is shown; set DISPLAY\n",
+          driver);
     }
-    if (!o.quiet) std::cerr << fmt::format("hsim view: listening on {} ({}, {}); keys 1 cockpit, 2 chase, 3 deck, H HUD, P panel, F full screen, Q quit\n", where, gl_renderer, gl_version);
+    if (!o.quiet)
+      std::cerr << fmt::format(
+          "hsim view: listening on {} ({}, {}); keys 1 cockpit, 2 chase, 3 deck, H HUD, P panel, F full screen, Q "
+          "quit\n",
+          where, gl_renderer, gl_version);
     for (bool last = false; !last;) {
       const std::int64_t now = rt::monotonic_now();
       last = g_stop.load() || (o.duration_s > 0.0 && now - t0 >= static_cast<std::int64_t>(o.duration_s * 1e9)) ||
@@ -192,7 +208,10 @@ int run_viewer(const ViewerOptions& o) {
             case SDLK_3: input.mode = ViewMode::kDeck; break;
             case SDLK_h: hud = !hud; break;
             case SDLK_p: panel = !panel; break;
-            case SDLK_r: mouse_head = {}; input.orbit_yaw_deg = input.orbit_pitch_deg = 0; break;
+            case SDLK_r:
+              mouse_head = {};
+              input.orbit_yaw_deg = input.orbit_pitch_deg = 0;
+              break;
             case SDLK_f:
               fullscreen = !fullscreen;
               SDL_SetWindowFullscreen(win, fullscreen ? SDL_WINDOW_FULLSCREEN_DESKTOP : 0);
@@ -249,8 +268,11 @@ int run_viewer(const ViewerOptions& o) {
                     ImGui_ImplOpenGL3_NewFrame();
                     ImGui::NewFrame();
                     const float m = 0.2f;  // the HUD in the middle of the eye's field, where it is sharp
-                    draw_hud(ImGui::GetForegroundDrawList(), fd,
-                             hud_layout(Rect{static_cast<float>(ew) * m, static_cast<float>(eh) * m, static_cast<float>(ew) * (1 - 2 * m), static_cast<float>(eh) * (1 - 2 * m)}), fonts);
+                    draw_hud(
+                        ImGui::GetForegroundDrawList(), fd,
+                        hud_layout(Rect{static_cast<float>(ew) * m, static_cast<float>(eh) * m,
+                                        static_cast<float>(ew) * (1 - 2 * m), static_cast<float>(eh) * (1 - 2 * m)}),
+                        fonts);
                     ImGui::Render();
                     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
                   });
@@ -291,7 +313,8 @@ int run_viewer(const ViewerOptions& o) {
         if (!cockpit) {
           dl->AddText(fonts.small, 18.0f, ImVec2(10, 10), kHudGreen,
                       fmt::format("{} view  {:.0f} kt  {:.0f} ft  spot {:.0f} m", to_string(input.mode), fd.airspeed_kt,
-                                  fd.radar_height_ft, fd.spot_distance_m).c_str());
+                                  fd.radar_height_ft, fd.spot_distance_m)
+                          .c_str());
         }
       }
       const LinkState ls = link.state(now);
@@ -326,11 +349,12 @@ int run_viewer(const ViewerOptions& o) {
         chain.receive_to_drawn.add(t_drawn - link.frame_rx_ns());
         chain.drawn_to_swap.add(t_swap - t_drawn);
         if (frame_log != nullptr) {
-          std::fprintf(frame_log, "%llu,%llu,%llu,%lld,%lld,%lld,%lld,%lld,%lld\n", static_cast<unsigned long long>(f.seq),
-                       static_cast<unsigned long long>(f.tick), static_cast<unsigned long long>(f.inceptor_seq),
-                       static_cast<long long>(ts.inceptor_rx_ns), static_cast<long long>(ts.dynamics_read_ns),
-                       static_cast<long long>(ts.visual_send_ns), static_cast<long long>(link.frame_rx_ns()),
-                       static_cast<long long>(t_drawn), static_cast<long long>(t_swap));
+          std::fprintf(frame_log, "%llu,%llu,%llu,%lld,%lld,%lld,%lld,%lld,%lld\n",
+                       static_cast<unsigned long long>(f.seq), static_cast<unsigned long long>(f.tick),
+                       static_cast<unsigned long long>(f.inceptor_seq), static_cast<long long>(ts.inceptor_rx_ns),
+                       static_cast<long long>(ts.dynamics_read_ns), static_cast<long long>(ts.visual_send_ns),
+                       static_cast<long long>(link.frame_rx_ns()), static_cast<long long>(t_drawn),
+                       static_cast<long long>(t_swap));
         }
       }
     }
@@ -346,17 +370,25 @@ int run_viewer(const ViewerOptions& o) {
         {"display", {{"gl_renderer", gl_renderer}, {"gl_version", gl_version}, {"vsync", o.vsync}}},
         {"frames_drawn", frames_drawn},
         {"frame_interval", stats(chain.frame_interval)},
-        {"link", {{"listen", where}, {"frames", c.frames}, {"scenes", c.scenes}, {"stale", c.stale},
-                  {"rejected", {{"bad_magic", c.bad_magic}, {"bad_version", c.bad_version}, {"bad_length", c.bad_length},
-                                {"bad_value", c.bad_value}}}}},
-        {"latency", {{"dynamics_read_to_send", stats(chain.read_to_send)},
-                     {"send_to_receive", stats(chain.send_to_receive)},
-                     {"receive_to_drawn", stats(chain.receive_to_drawn)},
-                     {"drawn_to_swap", stats(chain.drawn_to_swap)},
-                     {"dynamics_read_to_swap", stats(chain.read_to_swap)},
-                     {"inceptor_receive_to_swap", stats(chain.inceptor_to_swap)},
-                     {"over_one_dt", chain.over_dt},
-                     {"dt_s", link.scene().dynamics_dt_s}}},
+        {"link",
+         {{"listen", where},
+          {"frames", c.frames},
+          {"scenes", c.scenes},
+          {"stale", c.stale},
+          {"rejected",
+           {{"bad_magic", c.bad_magic},
+            {"bad_version", c.bad_version},
+            {"bad_length", c.bad_length},
+            {"bad_value", c.bad_value}}}}},
+        {"latency",
+         {{"dynamics_read_to_send", stats(chain.read_to_send)},
+          {"send_to_receive", stats(chain.send_to_receive)},
+          {"receive_to_drawn", stats(chain.receive_to_drawn)},
+          {"drawn_to_swap", stats(chain.drawn_to_swap)},
+          {"dynamics_read_to_swap", stats(chain.read_to_swap)},
+          {"inceptor_receive_to_swap", stats(chain.inceptor_to_swap)},
+          {"over_one_dt", chain.over_dt},
+          {"dt_s", link.scene().dynamics_dt_s}}},
         {"scene", link.has_scene() ? nlohmann::json{{"run_id", link.scene().run_id},
                                                     {"revision", link.scene().revision},
                                                     {"scenario", std::string(hal::scene_name(link.scene().scenario))},
@@ -365,7 +397,8 @@ int run_viewer(const ViewerOptions& o) {
                                    : nlohmann::json(nullptr)},
         {"head_tracker", tracker.active() ? nlohmann::json{{"poses", tracker.poses()}, {"rejected", tracker.rejected()}}
                                           : nlohmann::json(nullptr)},
-        {"xr", o.xr ? nlohmann::json{{"note", xr_note}, {"stereo", xr != nullptr},
+        {"xr", o.xr ? nlohmann::json{{"note", xr_note},
+                                     {"stereo", xr != nullptr},
                                      {"frames_submitted", xr ? xr->frames_submitted() : 0}}
                     : nlohmann::json(nullptr)}};
     if (o.json) std::cout << r.dump(2) << "\n";
@@ -378,9 +411,11 @@ int run_viewer(const ViewerOptions& o) {
       }
     }
     if (!o.quiet) {
-      std::cerr << fmt::format("hsim view: {} frames drawn, {} hsim frames received, {} rejected; stick-to-swap p50 {:.0f} us, p99 {:.0f} us, {} over one dt\n",
-                               frames_drawn, c.frames, c.rejected(), chain.read_to_swap.percentile_us(0.5),
-                               chain.read_to_swap.percentile_us(0.99), chain.over_dt);
+      std::cerr << fmt::format(
+          "hsim view: {} frames drawn, {} hsim frames received, {} rejected; stick-to-swap p50 {:.0f} us, p99 {:.0f} "
+          "us, {} over one dt\n",
+          frames_drawn, c.frames, c.rejected(), chain.read_to_swap.percentile_us(0.5),
+          chain.read_to_swap.percentile_us(0.99), chain.over_dt);
     }
   }
   xr.reset();

@@ -43,7 +43,8 @@ FlightData flight_data(const hal::VisualFrame& f, const hal::VisualScene& s) noe
   d.slip_ball = std::abs(fz) > 0.1 ? std::clamp(h.specific_force_body_mps2[1] / -fz, -1.0, 1.0) : 0.0;
   d.torque_pct = f.hud.torque_fraction * 100.0;
   d.torque_limit_pct = (s.max_torque_fraction > 0.0 ? s.max_torque_fraction : 1.0) * 100.0;
-  d.rotor_pct = s.heli.rotor_omega_nominal_radps > 0.0 ? h.rotor_omega_radps / s.heli.rotor_omega_nominal_radps * 100.0 : 0.0;
+  d.rotor_pct =
+      s.heli.rotor_omega_nominal_radps > 0.0 ? h.rotor_omega_radps / s.heli.rotor_omega_nominal_radps * 100.0 : 0.0;
   // The spot relative to the CG, in the ship's horizontal axes.
   const Vec3 rel = vec_of(f.ship.spot_position_ned_m) - vec_of(h.position_ned_m);
   const double sy = f.ship.yaw_rad;

@@ -66,8 +66,9 @@ Link::Link(const std::string& host, std::uint16_t port) : address_(host), port_(
     const int e = errno;
     ::close(fd_);
     fd_ = -1;
-    throw LinkError(fmt::format("hsim view: cannot listen on {}:{}: {}{}", host, port, std::strerror(e),
-                                e == EADDRINUSE ? " (another viewer or image generator has the port: --listen another)" : ""));
+    throw LinkError(
+        fmt::format("hsim view: cannot listen on {}:{}: {}{}", host, port, std::strerror(e),
+                    e == EADDRINUSE ? " (another viewer or image generator has the port: --listen another)" : ""));
   }
   socklen_t len = sizeof a;
   if (::getsockname(fd_, reinterpret_cast<sockaddr*>(&a), &len) == 0) port_ = ntohs(a.sin_port);
@@ -115,7 +116,8 @@ int Link::poll() noexcept {
   timespec rt_now{}, mono_now{};
   ::clock_gettime(CLOCK_REALTIME, &rt_now);
   ::clock_gettime(CLOCK_MONOTONIC, &mono_now);
-  const std::int64_t realtime_to_mono = (mono_now.tv_sec - rt_now.tv_sec) * 1'000'000'000LL + (mono_now.tv_nsec - rt_now.tv_nsec);
+  const std::int64_t realtime_to_mono =
+      (mono_now.tv_sec - rt_now.tv_sec) * 1'000'000'000LL + (mono_now.tv_nsec - rt_now.tv_nsec);
   for (int i = 0; i < 4096; ++i) {
     iovec iov{buf.data(), buf.size()};
     msghdr m{};

@@ -32,7 +32,8 @@ constexpr V3 kBlade{0.12f, 0.12f, 0.12f};
 
 void Mesh::tri(const V3& a, const V3& b, const V3& c, const V3& rgb) {
   const V3 n = unit(cross(sub(b, a), sub(c, a)));
-  for (const V3* p : {&a, &b, &c}) v.push_back({{(*p)[0], (*p)[1], (*p)[2]}, {n[0], n[1], n[2]}, {rgb[0], rgb[1], rgb[2]}});
+  for (const V3* p : {&a, &b, &c})
+    v.push_back({{(*p)[0], (*p)[1], (*p)[2]}, {n[0], n[1], n[2]}, {rgb[0], rgb[1], rgb[2]}});
 }
 
 void Mesh::quad(const V3& a, const V3& b, const V3& c, const V3& d, const V3& rgb) {
@@ -91,8 +92,10 @@ ShipMeshes build_ship(const hal::VisualSceneShip& s) {
       const auto a = section(xa, side), b = section(xb, side);
       for (int k = 0; k < 3; ++k) {
         const V3 rgb = k == 0 ? kHullGrey : kBootTop;
-        if (side > 0) out.hull.quad(a[k], b[k], b[k + 1], a[k + 1], rgb);
-        else out.hull.quad(a[k], a[k + 1], b[k + 1], b[k], rgb);
+        if (side > 0)
+          out.hull.quad(a[k], b[k], b[k + 1], a[k + 1], rgb);
+        else
+          out.hull.quad(a[k], a[k + 1], b[k + 1], b[k], rgb);
       }
       // Main deck forward of the flight deck (the flight deck is its own mesh).
       if (xa >= s.spot_ship_m[0] + s.deck_x_fwd_m - 1.0 && side > 0) {
@@ -108,17 +111,21 @@ ShipMeshes build_ship(const hal::VisualSceneShip& s) {
   // Hangar (at the forward edge of the flight deck), superstructure, funnel and mast.
   const double hangar_x0 = s.spot_ship_m[0] + s.deck_x_fwd_m;
   const double hangar_w = std::min(s.deck_half_width_m, B / 2.0 * 0.85);
-  out.hull.box({f(hangar_x0), f(-hangar_w), f(deck_z - 6.5)}, {f(hangar_x0 + 20.0), f(hangar_w), f(deck_z)}, kSuperGrey);
+  out.hull.box({f(hangar_x0), f(-hangar_w), f(deck_z - 6.5)}, {f(hangar_x0 + 20.0), f(hangar_w), f(deck_z)},
+               kSuperGrey);
   const double sup_x0 = hangar_x0 + 20.0;
-  out.hull.box({f(sup_x0), f(-hangar_w * 0.8), f(deck_z - 9.0)}, {f(sup_x0 + 45.0), f(hangar_w * 0.8), f(deck_z)}, kSuperGrey);
+  out.hull.box({f(sup_x0), f(-hangar_w * 0.8), f(deck_z - 9.0)}, {f(sup_x0 + 45.0), f(hangar_w * 0.8), f(deck_z)},
+               kSuperGrey);
   out.hull.box({f(sup_x0 + 5.0), f(-2.5), f(deck_z - 14.0)}, {f(sup_x0 + 13.0), f(2.5), f(deck_z - 9.0)}, kSuperGrey);
   out.hull.box({f(sup_x0 + 30.0), f(-1.5), f(deck_z - 30.0)}, {f(sup_x0 + 33.0), f(1.5), f(deck_z - 9.0)}, kSuperGrey);
-  out.hull.box({f(sup_x0 + 38.0), f(-hangar_w * 0.7), f(deck_z - 13.0)}, {f(sup_x0 + 45.0), f(hangar_w * 0.7), f(deck_z - 9.0)}, kSuperGrey);
+  out.hull.box({f(sup_x0 + 38.0), f(-hangar_w * 0.7), f(deck_z - 13.0)},
+               {f(sup_x0 + 45.0), f(hangar_w * 0.7), f(deck_z - 9.0)}, kSuperGrey);
   // The flight deck and its markings (a centimetre apart so that they never fight for depth).
   const float zd = f(deck_z), zm = f(deck_z - 0.03);
   const double xs = s.spot_ship_m[0], ys = s.spot_ship_m[1];
   const double xa = xs + s.deck_x_aft_m, xf = xs + s.deck_x_fwd_m, hw = s.deck_half_width_m;
-  out.deck.quad({f(xa), f(ys - hw), zd}, {f(xf), f(ys - hw), zd}, {f(xf), f(ys + hw), zd}, {f(xa), f(ys + hw), zd}, kDeckGrey);
+  out.deck.quad({f(xa), f(ys - hw), zd}, {f(xf), f(ys - hw), zd}, {f(xf), f(ys + hw), zd}, {f(xa), f(ys + hw), zd},
+                kDeckGrey);
   const auto strip = [&](double x0, double y0, double x1, double y1, double width, const V3& rgb) {
     const double dx = x1 - x0, dy = y1 - y0, n = std::hypot(dx, dy);
     if (n <= 0.0) return;
@@ -167,7 +174,8 @@ HeliMeshes build_heli(const hal::VisualSceneAircraft& a) {
   out.body.quad(n3, n2, t2, t3, kHeliGrey);
   const double boom_top = roof_z + 0.3, boom_bot = roof_z + 1.4;
   out.body.box({f(tail_x + 0.5), f(-0.45), f(boom_top)}, {f(boom_x), f(0.45), f(boom_bot)}, kHeliGrey);
-  out.body.box({f(tail_x - 0.3), f(-0.2), f(a.tail_hub_body_m[2] - 0.6)}, {f(tail_x + 1.5), f(0.2), f(boom_bot)}, kHeliGrey);
+  out.body.box({f(tail_x - 0.3), f(-0.2), f(a.tail_hub_body_m[2] - 0.6)}, {f(tail_x + 1.5), f(0.2), f(boom_bot)},
+               kHeliGrey);
   // Wheels (and the mirrored main wheel), the mast and the hub.
   for (const auto& g : {a.nose_gear_body_m, a.main_gear_body_m,
                         std::array<double, 3>{a.main_gear_body_m[0], -a.main_gear_body_m[1], a.main_gear_body_m[2]}}) {

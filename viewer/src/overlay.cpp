@@ -36,7 +36,8 @@ void text_at(ImDrawList* dl, ImFont* font, float size, ImVec2 p, unsigned col, c
 }
 
 // A HUD field: a box with its value and a label.
-void field(ImDrawList* dl, const Fonts& fo, const Rect& r, const std::string& label, const std::string& value, unsigned col) {
+void field(ImDrawList* dl, const Fonts& fo, const Rect& r, const std::string& label, const std::string& value,
+           unsigned col) {
   dl->AddRect(v(r.x, r.y), v(r.x + r.w, r.y + r.h), col, 0.0f, 0, 2.0f);
   text_at(dl, fo.small, r.h * 0.32f, v(r.x + 4, r.y + 2), col, label);
   text_centered(dl, fo.large, r.h * 0.55f, v(r.x + r.w / 2, r.y + r.h * 0.64f), col, value);
@@ -67,7 +68,8 @@ Dial dial_face(ImDrawList* dl, const Rect& r, float lo, float hi, float a0, floa
   if (label_every > 0) {
     const bool full_turn = std::abs(a1 - a0) >= 359.0f;
     for (float x = lo; x <= hi + 1e-3f - (full_turn ? label_every : 0.0f); x += label_every) {
-      text_centered(dl, fo.small, d.r * 0.2f, d.at(d.angle(x), d.r * 0.64f), kWhite, fmt::format("{:.0f}", x * label_scale));
+      text_centered(dl, fo.small, d.r * 0.2f, d.at(d.angle(x), d.r * 0.64f), kWhite,
+                    fmt::format("{:.0f}", x * label_scale));
     }
   }
   text_centered(dl, fo.small, d.r * 0.16f, v(d.c.x, d.c.y + d.r * 0.42f), 0xFFB0B0B0u, title);
@@ -121,7 +123,9 @@ PanelLayout panel_layout(const Rect& p) noexcept {
   PanelLayout l;
   const float s = std::min(p.h / 2.0f, p.w / 5.0f);
   const float x0 = p.x + (p.w - 5 * s) / 2, y0 = p.y + (p.h - 2 * s) / 2;
-  const auto cell = [&](int col, int row) { return Rect{x0 + static_cast<float>(col) * s, y0 + static_cast<float>(row) * s, s, s}; };
+  const auto cell = [&](int col, int row) {
+    return Rect{x0 + static_cast<float>(col) * s, y0 + static_cast<float>(row) * s, s, s};
+  };
   l.airspeed = cell(0, 0);
   l.attitude = cell(1, 0);
   l.altimeter = cell(2, 0);
@@ -152,7 +156,8 @@ void draw_hud(ImDrawList* dl, const FlightData& d, const HudLayout& l, const Fon
   const float cx = t.x + t.w / 2;
   dl->AddRectFilled(v(cx - 34, t.y + t.h + 4), v(cx + 34, t.y + t.h + 30), 0xA0000000u);
   dl->AddRect(v(cx - 34, t.y + t.h + 4), v(cx + 34, t.y + t.h + 30), g, 0, 0, 2.0f);
-  text_centered(dl, fo.large, 22.0f, v(cx, t.y + t.h + 17), g, fmt::format("{:03.0f}", std::fmod(std::round(d.heading_deg) + 360.0, 360.0)));
+  text_centered(dl, fo.large, 22.0f, v(cx, t.y + t.h + 17), g,
+                fmt::format("{:03.0f}", std::fmod(std::round(d.heading_deg) + 360.0, 360.0)));
   field(dl, fo, l.airspeed, "KT", fmt::format("{:.0f}", d.airspeed_kt), g);
   field(dl, fo, l.radar_height, "R FT", fmt::format("{:.0f}", d.radar_height_ft), g);
   field(dl, fo, l.deck_height, "DECK FT", fmt::format("{:.0f}", d.wheels_over_deck_ft), g);
@@ -165,8 +170,14 @@ void draw_hud(ImDrawList* dl, const FlightData& d, const HudLayout& l, const Fon
   unsigned cc = g;
   switch (d.cue) {
     case hal::LandingCue::kGo: cue = "DECK GO"; break;
-    case hal::LandingCue::kCaution: cue = "DECK CAUT"; cc = kAmber; break;
-    case hal::LandingCue::kNoGo: cue = "DECK NO-GO"; cc = kRed; break;
+    case hal::LandingCue::kCaution:
+      cue = "DECK CAUT";
+      cc = kAmber;
+      break;
+    case hal::LandingCue::kNoGo:
+      cue = "DECK NO-GO";
+      cc = kRed;
+      break;
     case hal::LandingCue::kUnavailable: break;
   }
   field(dl, fo, c, d.quiescent_s >= 0 ? fmt::format("QP {:.0f} S", d.quiescent_s) : std::string("QP --"), cue, cc);
@@ -175,10 +186,10 @@ void draw_hud(ImDrawList* dl, const FlightData& d, const HudLayout& l, const Fon
   dl->AddRect(v(s.x, s.y), v(s.x + s.w, s.y + s.h), g, 0, 0, 2.0f);
   text_centered(dl, fo.large, s.h * 0.3f, v(s.x + s.w / 2, s.y + s.h * 0.28f), g,
                 fmt::format("SPOT {:.0f} M  {:03.0f}", d.spot_distance_m, d.spot_bearing_deg));
-  text_centered(dl, fo.large, s.h * 0.3f, v(s.x + s.w / 2, s.y + s.h * 0.72f), g,
-                fmt::format("{} {:.0f}  {} {:.0f}  CL {:+.0f} KT", d.spot_ahead_m >= 0 ? "FWD" : "AFT",
-                            std::abs(d.spot_ahead_m), d.spot_right_m >= 0 ? "R" : "L", std::abs(d.spot_right_m),
-                            d.closure_kt));
+  text_centered(
+      dl, fo.large, s.h * 0.3f, v(s.x + s.w / 2, s.y + s.h * 0.72f), g,
+      fmt::format("{} {:.0f}  {} {:.0f}  CL {:+.0f} KT", d.spot_ahead_m >= 0 ? "FWD" : "AFT", std::abs(d.spot_ahead_m),
+                  d.spot_right_m >= 0 ? "R" : "L", std::abs(d.spot_right_m), d.closure_kt));
   // The boresight and a bearing caret to the spot under the tape.
   const float bx = std::clamp(cx + static_cast<float>(d.spot_relative_bearing_deg) * px_per_deg, t.x, t.x + t.w);
   dl->AddTriangleFilled(v(bx, t.y + t.h + 2), v(bx - 7, t.y + t.h + 14), v(bx + 7, t.y + t.h + 14), g);
@@ -238,7 +249,8 @@ void draw_panel(ImDrawList* dl, const FlightData& d, const PanelLayout& l, const
     dl->AddCircle(c, rad, 0xFF808080u, 64, 2.0f);
     const float bank = std::clamp(static_cast<float>(d.turn_rate_dps) / 3.0f * 20.0f, -40.0f, 40.0f) * kRadPerDeg;
     const ImVec2 a = v(std::cos(bank), std::sin(bank));
-    dl->AddLine(v(c.x - a.x * rad * 0.7f, c.y - a.y * rad * 0.7f), v(c.x + a.x * rad * 0.7f, c.y + a.y * rad * 0.7f), kWhite, 4.0f);
+    dl->AddLine(v(c.x - a.x * rad * 0.7f, c.y - a.y * rad * 0.7f), v(c.x + a.x * rad * 0.7f, c.y + a.y * rad * 0.7f),
+                kWhite, 4.0f);
     for (float m : {-20.0f, 20.0f}) {
       const float mm = m * kRadPerDeg;
       dl->AddLine(v(c.x + std::cos(mm) * rad * 0.78f, c.y + std::sin(mm) * rad * 0.78f),
@@ -270,7 +282,8 @@ void draw_panel(ImDrawList* dl, const FlightData& d, const PanelLayout& l, const
     const float brg = (static_cast<float>(d.spot_bearing_deg) - hd) * kRadPerDeg;
     dl->AddLine(a.at(brg + kPi, a.r * 0.5f), a.at(brg, a.r * 0.75f), 0xFFFF40FFu, 3.0f);
     dl->AddTriangleFilled(a.at(0, a.r * 0.98f), a.at(-0.08f, a.r * 1.1f), a.at(0.08f, a.r * 1.1f), kAmber);
-    text_centered(dl, fo.small, a.r * 0.2f, a.c, kWhite, fmt::format("{:03.0f}", std::fmod(std::round(d.heading_deg) + 360.0, 360.0)));
+    text_centered(dl, fo.small, a.r * 0.2f, a.c, kWhite,
+                  fmt::format("{:03.0f}", std::fmod(std::round(d.heading_deg) + 360.0, 360.0)));
   }
   // Vertical speed: +-2000 ft/min, zero at 9 o'clock.
   {
@@ -278,7 +291,8 @@ void draw_panel(ImDrawList* dl, const FlightData& d, const PanelLayout& l, const
     needle(dl, a, a.angle(static_cast<float>(-d.vertical_speed_fpm)) - 2 * kPi, 0.9f, kWhite, 3.0f);
   }
   // Torque and rotor speed: vertical bars with their limits.
-  const auto bar = [&](const Rect& r, float value, float lo, float hi, float limit, const char* title, const char* unit) {
+  const auto bar = [&](const Rect& r, float value, float lo, float hi, float limit, const char* title,
+                       const char* unit) {
     const float bx = r.x + r.w * 0.35f, bw = r.w * 0.3f, by = r.y + r.h * 0.12f, bh = r.h * 0.7f;
     dl->AddRectFilled(v(bx, by), v(bx + bw, by + bh), kDialBg);
     const float u = std::clamp((value - lo) / (hi - lo), 0.0f, 1.0f);
@@ -287,7 +301,8 @@ void draw_panel(ImDrawList* dl, const FlightData& d, const PanelLayout& l, const
     dl->AddLine(v(bx - 6, ly), v(bx + bw + 6, ly), kRed, 3.0f);
     dl->AddRect(v(bx, by), v(bx + bw, by + bh), 0xFF808080u);
     text_centered(dl, fo.small, r.h * 0.09f, v(r.x + r.w / 2, r.y + r.h * 0.06f), 0xFFB0B0B0u, title);
-    text_centered(dl, fo.small, r.h * 0.1f, v(r.x + r.w / 2, r.y + r.h * 0.9f), kWhite, fmt::format("{:.0f} {}", value, unit));
+    text_centered(dl, fo.small, r.h * 0.1f, v(r.x + r.w / 2, r.y + r.h * 0.9f), kWhite,
+                  fmt::format("{:.0f} {}", value, unit));
   };
   bar(l.torque, static_cast<float>(d.torque_pct), 0, 120, static_cast<float>(d.torque_limit_pct), "TORQUE", "%");
   bar(l.rotor, static_cast<float>(d.rotor_pct), 80, 115, 110, "ROTOR", "%");

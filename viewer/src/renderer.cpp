@@ -272,7 +272,8 @@ Renderer::Renderer() : gpu_(std::make_unique<Gpu>()) {
   }
   for (std::size_t i = 0; i + 1 < rings.size(); ++i) {
     for (int s = 0; s < kSegments; ++s) {
-      const unsigned a = static_cast<unsigned>(i * kSegments + s), b = static_cast<unsigned>(i * kSegments + (s + 1) % kSegments);
+      const unsigned a = static_cast<unsigned>(i * kSegments + s),
+                     b = static_cast<unsigned>(i * kSegments + (s + 1) % kSegments);
       const unsigned c = a + kSegments, d = b + kSegments;
       idx.insert(idx.end(), {a, c, b, b, c, d});
     }
@@ -286,7 +287,8 @@ Renderer::Renderer() : gpu_(std::make_unique<Gpu>()) {
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.sea_ibo);
-  glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(idx.size() * sizeof(unsigned)), idx.data(), GL_STATIC_DRAW);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(idx.size() * sizeof(unsigned)), idx.data(),
+               GL_STATIC_DRAW);
   g.sea_indices = static_cast<GLsizei>(idx.size());
   glBindVertexArray(0);
 }
@@ -358,7 +360,8 @@ void Renderer::draw(const hal::VisualFrame& f, const Camera& cam, const Mat4f& p
   }
   glUniform3fv(g.s_sun, 1, sun.data());
   glUniform3fv(g.s_sea, 1, kSea);
-  const float reflected[3] = {0.5f * (kHaze[0] + kZenith[0]), 0.5f * (kHaze[1] + kZenith[1]), 0.5f * (kHaze[2] + kZenith[2])};
+  const float reflected[3] = {0.5f * (kHaze[0] + kZenith[0]), 0.5f * (kHaze[1] + kZenith[1]),
+                              0.5f * (kHaze[2] + kZenith[2])};
   glUniform3fv(g.s_sky, 1, reflected);
   glUniform3fv(g.s_haze, 1, kHaze);
   glUniform1f(g.s_vis, vis);
@@ -410,7 +413,8 @@ void Renderer::draw(const hal::VisualFrame& f, const Camera& cam, const Mat4f& p
   for (int k = 0; k < tail_blades_; ++k) {
     Eigen::Affine3d m = body;
     m.translate(vec_of(heli_.tail_hub_body_m) + Vec3(0.0, -0.45, 0.0));
-    m.rotate(Eigen::AngleAxisd(f.heli.tail_rotor_azimuth_rad + 2.0 * std::numbers::pi * k / tail_blades_, Vec3::UnitY()));
+    m.rotate(
+        Eigen::AngleAxisd(f.heli.tail_rotor_azimuth_rad + 2.0 * std::numbers::pi * k / tail_blades_, Vec3::UnitY()));
     draw_mesh(g.tail_blade, m, kNoTint, 0.0f);
   }
   glBindVertexArray(0);

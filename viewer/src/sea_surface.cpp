@@ -34,7 +34,8 @@ void SeaSurface::set(const hal::VisualSceneSea& s, std::size_t components) {
   sea_ = ship::Sea(p);
   std::vector<std::size_t> all(sea_.size());
   std::iota(all.begin(), all.end(), std::size_t{0});
-  std::stable_sort(all.begin(), all.end(), [&](std::size_t a, std::size_t b) { return sea_.amplitude(a) > sea_.amplitude(b); });
+  std::stable_sort(all.begin(), all.end(),
+                   [&](std::size_t a, std::size_t b) { return sea_.amplitude(a) > sea_.amplitude(b); });
   all.resize(std::min({all.size(), components, kMaxComponents}));
   idx_ = std::move(all);
   double drawn = 0.0;
@@ -47,7 +48,8 @@ double SeaSurface::elevation_m(double n, double e, double t) const noexcept {
   double z = 0.0;
   for (std::size_t i : idx_) {
     const double k = sea_.wavenumber(i);
-    z += sea_.amplitude(i) * std::cos(sea_.omega(i) * t - k * (n * sea_.cos_mu(i) + e * sea_.sin_mu(i)) + sea_.phase(i));
+    z +=
+        sea_.amplitude(i) * std::cos(sea_.omega(i) * t - k * (n * sea_.cos_mu(i) + e * sea_.sin_mu(i)) + sea_.phase(i));
   }
   return z;
 }

@@ -34,10 +34,14 @@ const char* to_string(ViewMode v) noexcept {
 }
 
 bool parse_view_mode(std::string_view t, ViewMode& out) noexcept {
-  if (t == "cockpit") out = ViewMode::kCockpit;
-  else if (t == "chase") out = ViewMode::kChase;
-  else if (t == "deck") out = ViewMode::kDeck;
-  else return false;
+  if (t == "cockpit")
+    out = ViewMode::kCockpit;
+  else if (t == "chase")
+    out = ViewMode::kChase;
+  else if (t == "deck")
+    out = ViewMode::kDeck;
+  else
+    return false;
   return true;
 }
 
@@ -69,7 +73,7 @@ Camera look_at(const Vec3& eye, const Vec3& target) noexcept {
   Vec3 x = target - eye;
   if (!(x.norm() > 1e-9)) x = Vec3::UnitX();
   x.normalize();
-  Vec3 y = Vec3::UnitZ().cross(x);  // right = down x forward
+  Vec3 y = Vec3::UnitZ().cross(x);         // right = down x forward
   if (y.norm() < 1e-9) y = Vec3::UnitY();  // looking straight up or down
   y.normalize();
   const Vec3 z = x.cross(y);

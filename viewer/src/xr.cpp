@@ -126,7 +126,8 @@ std::unique_ptr<XrStereo> XrStereo::open(void* sdl_window, std::string& why) {
   }
   // The spec requires asking for the OpenGL requirements before the session.
   PFN_xrGetOpenGLGraphicsRequirementsKHR gl_req = nullptr;
-  xrGetInstanceProcAddr(m.instance, "xrGetOpenGLGraphicsRequirementsKHR", reinterpret_cast<PFN_xrVoidFunction*>(&gl_req));
+  xrGetInstanceProcAddr(m.instance, "xrGetOpenGLGraphicsRequirementsKHR",
+                        reinterpret_cast<PFN_xrVoidFunction*>(&gl_req));
   auto req = typed<XrGraphicsRequirementsOpenGLKHR>(XR_TYPE_GRAPHICS_REQUIREMENTS_OPENGL_KHR);
   if (gl_req == nullptr || XR_FAILED(r = gl_req(m.instance, m.system, &req))) {
     why = fmt::format("OpenXR runtime {} gave no OpenGL requirements ({})", xr->runtime_, result_name(m.instance, r));
@@ -159,7 +160,8 @@ std::unique_ptr<XrStereo> XrStereo::open(void* sdl_window, std::string& why) {
   sci.next = &bind;
   sci.systemId = m.system;
   if (XR_FAILED(r = xrCreateSession(m.instance, &sci, &m.session))) {
-    why = fmt::format("OpenXR runtime {} refused a session on this OpenGL context ({})", xr->runtime_, result_name(m.instance, r));
+    why = fmt::format("OpenXR runtime {} refused a session on this OpenGL context ({})", xr->runtime_,
+                      result_name(m.instance, r));
     return nullptr;
   }
   auto rs = typed<XrReferenceSpaceCreateInfo>(XR_TYPE_REFERENCE_SPACE_CREATE_INFO);
@@ -170,10 +172,11 @@ std::unique_ptr<XrStereo> XrStereo::open(void* sdl_window, std::string& why) {
     return nullptr;
   }
   std::uint32_t views = 0;
-  xrEnumerateViewConfigurationViews(m.instance, m.system, XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO, 0, &views, nullptr);
+  xrEnumerateViewConfigurationViews(m.instance, m.system, XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO, 0, &views,
+                                    nullptr);
   std::vector<XrViewConfigurationView> vc(views, typed<XrViewConfigurationView>(XR_TYPE_VIEW_CONFIGURATION_VIEW));
-  if (views != 2 || XR_FAILED(xrEnumerateViewConfigurationViews(m.instance, m.system, XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO,
-                                                                views, &views, vc.data()))) {
+  if (views != 2 || XR_FAILED(xrEnumerateViewConfigurationViews(
+                        m.instance, m.system, XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO, views, &views, vc.data()))) {
     why = fmt::format("OpenXR runtime {} has no stereo view configuration", xr->runtime_);
     return nullptr;
   }
@@ -212,7 +215,8 @@ std::unique_ptr<XrStereo> XrStereo::open(void* sdl_window, std::string& why) {
     std::uint32_t ni = 0;
     xrEnumerateSwapchainImages(eye.swapchain, 0, &ni, nullptr);
     eye.images.assign(ni, typed<XrSwapchainImageOpenGLKHR>(XR_TYPE_SWAPCHAIN_IMAGE_OPENGL_KHR));
-    xrEnumerateSwapchainImages(eye.swapchain, ni, &ni, reinterpret_cast<XrSwapchainImageBaseHeader*>(eye.images.data()));
+    xrEnumerateSwapchainImages(eye.swapchain, ni, &ni,
+                               reinterpret_cast<XrSwapchainImageBaseHeader*>(eye.images.data()));
     glGenRenderbuffers(1, &eye.depth);
     glBindRenderbuffer(GL_RENDERBUFFER, eye.depth);
     glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, eye.width, eye.height);
@@ -290,7 +294,8 @@ bool XrStereo::frame(const Camera& head, double near_m, double far_m, const Draw
         const XrFovf& f = v[static_cast<std::size_t>(e)].fov;
         const Camera cam = xr_eye_camera(head, {p.position.x, p.position.y, p.position.z},
                                          {p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z});
-        draw(e, cam, perspective_fov(f.angleLeft, f.angleRight, f.angleUp, f.angleDown, near_m, far_m), eye.width, eye.height);
+        draw(e, cam, perspective_fov(f.angleLeft, f.angleRight, f.angleUp, f.angleDown, near_m, far_m), eye.width,
+             eye.height);
         auto ri = typed<XrSwapchainImageReleaseInfo>(XR_TYPE_SWAPCHAIN_IMAGE_RELEASE_INFO);
         xrReleaseSwapchainImage(eye.swapchain, &ri);
         auto& out = pv[static_cast<std::size_t>(e)];

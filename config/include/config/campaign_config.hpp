@@ -17,7 +17,7 @@ struct CampaignParameter {
   std::vector<std::string> values;  // grid axis: TOML values as text; empty = random draw
   double min = 0.0;                 // random draw: uniform in [min, max)
   double max = 0.0;
-  bool integer = false;             // random draw rounded down to an integer
+  bool integer = false;  // random draw rounded down to an integer
   bool random() const noexcept { return values.empty(); }
 };
 
@@ -33,10 +33,10 @@ struct SuccessLimit {
 };
 
 struct CampaignSpec {
-  std::string path;         // the spec file
+  std::string path;  // the spec file
   std::string name;
   std::string description;
-  std::string scenario;     // base scenario, resolved to a path
+  std::string scenario;              // base scenario, resolved to a path
   std::uint32_t runs_per_point = 1;  // runs at every grid point (random parameters drawn per run)
   double duration_s = 30.0;          // simulated time of every run
   std::uint64_t seed = 1;            // of the random draws
@@ -54,9 +54,9 @@ struct CampaignSpec {
 
 struct CampaignRun {
   std::size_t index = 0;
-  std::string id;                                             // run-0007
-  std::vector<std::pair<std::string, std::string>> params;    // key, TOML value text
-  std::vector<std::string> overrides() const;                 // "key=value" for --set
+  std::string id;                                           // run-0007
+  std::vector<std::pair<std::string, std::string>> params;  // key, TOML value text
+  std::vector<std::string> overrides() const;               // "key=value" for --set
 };
 
 CampaignSpec load_campaign(const std::string& path);

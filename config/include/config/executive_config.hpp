@@ -14,10 +14,10 @@ struct TaskOverride {
 };
 
 struct ExecutiveConfig {
-  int n_dt = 110;                     // steps per main-rotor revolution
-  double omega_nominal_radps = 21.98; // from the aircraft file
-  std::int64_t tick_override_ns = 0;  // 0 = dt = 2 pi / (n_dt * omega)
-  int cpu = -1;                       // -1 = last online CPU
+  int n_dt = 110;                      // steps per main-rotor revolution
+  double omega_nominal_radps = 21.98;  // from the aircraft file
+  std::int64_t tick_override_ns = 0;   // 0 = dt = 2 pi / (n_dt * omega)
+  int cpu = -1;                        // -1 = last online CPU
   rt::RtPolicy rt = rt::RtPolicy::kTry;
   std::map<std::string, TaskOverride> tasks;
 

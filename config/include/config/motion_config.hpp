@@ -12,14 +12,14 @@
 namespace hsim::config {
 
 struct MotionOutputConfig {
-  std::string kind = "hsmo";          // "hsmo" (pose datagram) or "frame" (generic frame)
+  std::string kind = "hsmo";  // "hsmo" (pose datagram) or "frame" (generic frame)
   std::string host = "127.0.0.1";
   std::uint16_t port = 4123;
   std::string bind_address = "127.0.0.1";  // hsim's side (hal/udp_peer_rule.hpp); "0.0.0.0" = all interfaces
-  double rate_hz = 60.0;              // 60 Hz up to the motion task rate
-  std::string frame_format;           // for kind = "frame" (hal::parse_frame_format grammar)
-  double pose_range_m = 0.15;         // full scale of surge/sway/heave channels in a frame
-  double pose_range_rad = 0.349;      // full scale of roll/pitch/yaw channels (20 deg)
+  double rate_hz = 60.0;                   // 60 Hz up to the motion task rate
+  std::string frame_format;                // for kind = "frame" (hal::parse_frame_format grammar)
+  double pose_range_m = 0.15;              // full scale of surge/sway/heave channels in a frame
+  double pose_range_rad = 0.349;           // full scale of roll/pitch/yaw channels (20 deg)
   // The platform answers with HSMO status datagrams; none for this long
   // while the host drives it is a fault (park, latched). 0 = it sends none.
   double status_timeout_ms = 0.0;
@@ -29,8 +29,8 @@ struct MotionConfig {
   // A rig file with a [motion] section drives the platform from `hsim run`
   // unless `enabled = false`; without the section there is no motion task.
   bool enabled = true;
-  std::uint32_t divisor = 2;          // motion-task period in base ticks (2 x 2.6 ms = 192 Hz)
-  bool engage_at_start = true;        // Standby -> Engaging as soon as the run starts
+  std::uint32_t divisor = 2;    // motion-task period in base ticks (2 x 2.6 ms = 192 Hz)
+  bool engage_at_start = true;  // Standby -> Engaging as soon as the run starts
   motion::MotionParams params = motion::default_motion_params();
   MotionOutputConfig output;
 };
@@ -41,15 +41,15 @@ MotionConfig read_motion(const Section& motion);
 struct LoaderLinkConfig {
   std::string host = "127.0.0.1";
   std::uint16_t port = 5123;
-  std::string bind_address = "127.0.0.1";  // hsim's side; reports are taken from host:port only
-  double rate_hz = 200.0;             // 50-400 Hz
-  double timeout_s = 0.100;           // link-loss detection, both sides
+  std::string bind_address = "127.0.0.1";         // hsim's side; reports are taken from host:port only
+  double rate_hz = 200.0;                         // 50-400 Hz
+  double timeout_s = 0.100;                       // link-loss detection, both sides
   std::string loss_policy = "hold-then-passive";  // or "passive"
   double hold_s = 2.0;
 };
 
 struct LoadingConfig {
-  bool enabled = true;                // as for [motion]: the section enables the loading task
+  bool enabled = true;  // as for [motion]: the section enables the loading task
   loading::LoadingParams params = loading::default_loading_params();
   LoaderLinkConfig link;
 };

@@ -25,11 +25,11 @@ struct ScenarioConfig {
   bool control_system = true;
 
   // Sea.
-  int sea_state = 5;                  // Bales (1983) North Atlantic table; 0 = use hs_m / tp_s
+  int sea_state = 5;  // Bales (1983) North Atlantic table; 0 = use hs_m / tp_s
   double hs_m = 0.0;
   double tp_s = 0.0;
   double wave_from_rel_bow_deg = 30.0;  // mean wave direction relative to the bow (0 = head sea)
-  double spreading_s = 2.0;           // cos^(2s) exponent
+  double spreading_s = 2.0;             // cos^(2s) exponent
   std::uint64_t seed = 1;
 
   // Ship.
@@ -59,10 +59,10 @@ struct ScenarioConfig {
   double start_x_m = -250.0;
   double start_y_m = -150.0;
   double start_height_m = 40.0;
-  double start_speed_kt = 30.0;       // ground speed relative to the ship along the approach
-  double duration_s = 300.0;          // time-out
-  double on_deck_hold_s = 30.0;       // after touchdown, to check it stays on the deck
-  bool autopilot = true;              // the automatic pilot flies; false = the inceptors do
+  double start_speed_kt = 30.0;  // ground speed relative to the ship along the approach
+  double duration_s = 300.0;     // time-out
+  double on_deck_hold_s = 30.0;  // after touchdown, to check it stays on the deck
+  bool autopilot = true;         // the automatic pilot flies; false = the inceptors do
 
   std::string resolve(const std::string& file) const;  // relative to the config dir
 };

@@ -61,12 +61,13 @@ class Section {
   // as seconds since 1970-01-01T00:00:00Z (POSIX time: no leap seconds).
   double utc_or(std::string_view key, double fallback) const;
   std::string choice(std::string_view key, const std::vector<std::string>& allowed, std::string fallback) const;
-  std::vector<double> numbers(std::string_view key, std::size_t min_count, std::size_t max_count, Range range = {}) const;
+  std::vector<double> numbers(std::string_view key, std::size_t min_count, std::size_t max_count,
+                              Range range = {}) const;
   std::vector<std::string> strings(std::string_view key, std::size_t min_count) const;
   // An array of scalars (numbers, strings, booleans), each written back as a
   // TOML value ("5", "12.5", "\"stern\"", "true"), as a --set override takes it.
   std::vector<std::string> values_as_text(std::string_view key, std::size_t min_count) const;
-  Section section(std::string_view key) const;            // required sub-table
+  Section section(std::string_view key) const;  // required sub-table
   std::optional<Section> optional_section(std::string_view key) const;
   std::vector<Section> array_of_tables(std::string_view key, std::size_t min_count) const;
 

@@ -15,7 +15,7 @@ namespace hsim::config {
 inline constexpr std::string_view kDefaultFgShipModel = "Models/Maritime/Military/OliverPerryFFG.xml";
 
 struct VisualDestinationConfig {
-  std::string protocol;          // "hsim-visual", "flightgear-fdm", "flightgear-ship", "xplane"
+  std::string protocol;  // "hsim-visual", "flightgear-fdm", "flightgear-ship", "xplane"
   std::string host = "127.0.0.1";
   std::uint16_t port = 0;
   std::uint32_t every_frames = 1;  // one visual frame in N goes here
@@ -23,14 +23,14 @@ struct VisualDestinationConfig {
 
 struct VisualConfig {
   bool enabled = true;
-  std::uint32_t divisor = 6;     // visual period in base ticks (6 x 2.6 ms = 15.6 ms)
+  std::uint32_t divisor = 6;  // visual period in base ticks (6 x 2.6 ms = 15.6 ms)
   // Where and when, for a site whose scenery or schedule fixes them: the
   // geodetic point of the world origin (mean sea surface under the NED
   // origin) and the UTC of sim time 0. Unset = the scenario's [place].
   std::optional<double> origin_latitude_deg;
   std::optional<double> origin_longitude_deg;
-  double origin_altitude_m = 0.0;  // height of the mean sea surface above the WGS-84 ellipsoid
-  std::optional<double> utc_s;     // seconds since 1970-01-01T00:00:00Z
+  double origin_altitude_m = 0.0;                     // height of the mean sea surface above the WGS-84 ellipsoid
+  std::optional<double> utc_s;                        // seconds since 1970-01-01T00:00:00Z
   std::vector<VisualDestinationConfig> destinations;  // default: hsim-visual to 127.0.0.1:5600
   std::string fg_ship_callsign = "SHIP";
   // Relative to FG_ROOT. The default is a frigate with a flight deck that

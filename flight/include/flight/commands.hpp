@@ -37,12 +37,13 @@ struct AfcsModeName {
   const char* name;
   bool afcs::ModeRequest::*mode;
 };
-inline constexpr std::array<AfcsModeName, 6> kAfcsModeNames{{{kAfcsSas, "sas", &afcs::ModeRequest::sas},
-                                                            {kAfcsAttitude, "attitude", &afcs::ModeRequest::attitude_hold},
-                                                            {kAfcsAltitude, "altitude", &afcs::ModeRequest::altitude_hold},
-                                                            {kAfcsRadarAltitude, "radar_altitude", &afcs::ModeRequest::altitude_radar},
-                                                            {kAfcsHeading, "heading", &afcs::ModeRequest::heading_hold},
-                                                            {kAfcsAirspeed, "airspeed", &afcs::ModeRequest::airspeed_hold}}};
+inline constexpr std::array<AfcsModeName, 6> kAfcsModeNames{
+    {{kAfcsSas, "sas", &afcs::ModeRequest::sas},
+     {kAfcsAttitude, "attitude", &afcs::ModeRequest::attitude_hold},
+     {kAfcsAltitude, "altitude", &afcs::ModeRequest::altitude_hold},
+     {kAfcsRadarAltitude, "radar_altitude", &afcs::ModeRequest::altitude_radar},
+     {kAfcsHeading, "heading", &afcs::ModeRequest::heading_hold},
+     {kAfcsAirspeed, "airspeed", &afcs::ModeRequest::airspeed_hold}}};
 
 enum class Failure : std::uint8_t {
   kEngine,          // one engine (cmd::Fail::index 1..count): no torque, it runs down
@@ -56,7 +57,7 @@ const char* to_string(Failure f) noexcept;
 
 // The failures in force (the dynamics task's; SimState and SelectionOut carry them).
 struct FailureState {
-  std::uint32_t engines = 0;   // bit i: engine i+1 failed
+  std::uint32_t engines = 0;  // bit i: engine i+1 failed
   bool sas = false;
   bool tail_rotor_drive = false;
   std::uint8_t inceptor_axes = 0;  // bit a: axis a held
@@ -99,8 +100,8 @@ struct Sea {
 }  // namespace cmd
 
 // In IosCommandKind's order.
-using IosPayload =
-    std::variant<cmd::Freeze, cmd::Run, cmd::Wind, cmd::Restart, cmd::Ship, cmd::Autopilot, cmd::Afcs, cmd::Fail, cmd::Sea>;
+using IosPayload = std::variant<cmd::Freeze, cmd::Run, cmd::Wind, cmd::Restart, cmd::Ship, cmd::Autopilot, cmd::Afcs,
+                                cmd::Fail, cmd::Sea>;
 
 struct IosCommand {
   std::uint32_t seq = 0;  // the IOS's number, from 1
@@ -109,34 +110,34 @@ struct IosCommand {
 };
 static_assert(std::is_trivially_copyable_v<IosCommand>, "it crosses threads through rt::Ring");
 static_assert(std::variant_size_v<IosPayload> == static_cast<std::size_t>(IosCommandKind::kSea) + 1);
-static_assert(std::is_same_v<std::variant_alternative_t<static_cast<std::size_t>(IosCommandKind::kSea), IosPayload>,
-                             cmd::Sea>);
+static_assert(
+    std::is_same_v<std::variant_alternative_t<static_cast<std::size_t>(IosCommandKind::kSea), IosPayload>, cmd::Sea>);
 static_assert(std::is_same_v<std::variant_alternative_t<static_cast<std::size_t>(IosCommandKind::kFailure), IosPayload>,
                              cmd::Fail>);
 
 // A command as the dynamics task applied it.
 struct IosApplied {
   IosCommand command;
-  double t_s = 0.0;                 // simulated time when applied
-  std::uint64_t tick = 0;           // executive tick when applied
-  std::uint64_t effective_tick = 0; // executive tick from which it acts (a freeze's, a run's or a restart's boundary)
-  bool changed = true;              // false: nothing to do (a freeze while frozen)
+  double t_s = 0.0;                  // simulated time when applied
+  std::uint64_t tick = 0;            // executive tick when applied
+  std::uint64_t effective_tick = 0;  // executive tick from which it acts (a freeze's, a run's or a restart's boundary)
+  bool changed = true;               // false: nothing to do (a freeze while frozen)
 };
 
 // A reset or a reposition, prepared off the periodic path (the trim is
 // computed by the IOS's thread) and applied by every model task at the
 // restart's boundary (SimClock::plan_restart).
 struct Restart {
-  std::uint32_t seq = 0;            // the command that carries it
+  std::uint32_t seq = 0;  // the command that carries it
   // The trimmed state (plain arrays: the channel copies bytes); its position
   // is placed relative to the deck when applied.
   std::array<double, 3> velocity_ned_mps{};
   std::array<double, 4> q_world_body{1.0, 0.0, 0.0, 0.0};  // w, x, y, z
   std::array<double, 3> omega_body_radps{};
   heli::RotorState rotor;
-  pilot::Trim trim;                 // the automatic pilot's and the AFCS's new trim
+  pilot::Trim trim;                     // the automatic pilot's and the AFCS's new trim
   double rel_x_m = 0.0, rel_y_m = 0.0;  // from the landing spot, ship axes (x forward, y starboard)
-  double height_m = 0.0;            // of the lowest wheel over the deck
+  double height_m = 0.0;                // of the lowest wheel over the deck
 };
 static_assert(std::is_trivially_copyable_v<Restart>);
 

@@ -79,11 +79,11 @@ struct FlightModels {
 // turns the rig's sample into this).
 struct CockpitSample {
   mission::CockpitInput input;
-  std::uint64_t seq = 0;          // the sample's sequence number
-  bool buttons_valid = false;     // the buttons below are meaningful
-  bool trim_release = false;      // cyclic force-trim release held
+  std::uint64_t seq = 0;              // the sample's sequence number
+  bool buttons_valid = false;         // the buttons below are meaningful
+  bool trim_release = false;          // cyclic force-trim release held
   std::array<std::int8_t, 2> beep{};  // 4-way beep trim: fwd(+)/aft, right(+)/left
-  bool hold_attitude = false;     // the inceptor fail-safe "hold_attitude" is active
+  bool hold_attitude = false;         // the inceptor fail-safe "hold_attitude" is active
 };
 
 class FlightStep {
@@ -95,7 +95,7 @@ class FlightStep {
   // tick). `cockpit`: null without inceptors. The result is what the
   // `selection` channel carries.
   SelectionOut select_controls(std::uint64_t tick, double dt_s, const PilotOut& pilot,
-                              const CockpitSample* cockpit) noexcept;
+                               const CockpitSample* cockpit) noexcept;
   // Whether the cockpit's sample (not the automatic pilot's) flies this step
   // (after select_controls).
   bool flown_from_cockpit() const noexcept { return selection_.from_inceptors; }
@@ -172,10 +172,10 @@ class FlightStep {
   double t_s_ = 0.0;
   PilotOut pilot_;
   mission::Selection selection_;
-  std::array<double, 4> last_stick_{};  // the stick the cockpit flew (what history calls the pilot's)
-  std::uint64_t seen_seq_ = 0;    // sample (or pilot command) the previous step read
-  std::uint64_t first_tick_ = 0;  // and the tick of its first read
-  bool sea_taken_ = false;        // an instructor's sea is in the ship until its change is over
+  std::array<double, 4> last_stick_{};                // the stick the cockpit flew (what history calls the pilot's)
+  std::uint64_t seen_seq_ = 0;                        // sample (or pilot command) the previous step read
+  std::uint64_t first_tick_ = 0;                      // and the tick of its first read
+  bool sea_taken_ = false;                            // an instructor's sea is in the ship until its change is over
   std::array<ship::QuiescentPeriod, 512> periods_{};  // filled on the periodic path: fixed storage
   std::size_t period_count_ = 0;
   Result result_;

@@ -65,8 +65,10 @@ class RestartHandshake {
   // The AFCS's, and the end of the handshake once both have restarted.
   void afcs(AfcsOut& ao, const PilotOut& po) noexcept {
     if (!active_) return;
-    if (ao.seq == afcs_seq_) ao = AfcsOut{};  // the AFCS has not restarted yet
-    else if (po.seq != pilot_seq_) active_ = false;
+    if (ao.seq == afcs_seq_)
+      ao = AfcsOut{};  // the AFCS has not restarted yet
+    else if (po.seq != pilot_seq_)
+      active_ = false;
   }
 
  private:

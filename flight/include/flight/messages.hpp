@@ -33,13 +33,14 @@ struct SeaSummary {
 struct SimState {
   std::uint64_t tick = 0;
   double t_s = 0.0;
-  std::int64_t t_publish_ns = 0;      // CLOCK_MONOTONIC when published (0 on the virtual clock)
-  std::uint64_t inceptor_seq = 0;     // sequence number of the inceptor/pilot sample used
-  std::int64_t inceptor_read_ns = 0;  // when this step read it
+  std::int64_t t_publish_ns = 0;          // CLOCK_MONOTONIC when published (0 on the virtual clock)
+  std::uint64_t inceptor_seq = 0;         // sequence number of the inceptor/pilot sample used
+  std::int64_t inceptor_read_ns = 0;      // when this step read it
   std::uint64_t inceptor_first_tick = 0;  // tick of the first step that read that sample
-  std::int64_t inceptor_rx_ns = 0;    // kernel receive time of that sample's newest input (= read for the automatic pilot)
+  std::int64_t inceptor_rx_ns =
+      0;  // kernel receive time of that sample's newest input (= read for the automatic pilot)
   std::int64_t step_end_ns = 0;
-  std::int64_t step_cpu_ns = 0;       // CPU time of the step from the read to its end (0 = not measured)
+  std::int64_t step_cpu_ns = 0;  // CPU time of the step from the read to its end (0 = not measured)
   // Helicopter (world NED, body FRD).
   std::array<double, 3> pos_ned_m{};
   std::array<double, 3> vel_ned_mps{};
@@ -119,7 +120,7 @@ static_assert(std::is_trivially_copyable_v<SimState>);
 // What the automatic pilot commands.
 struct PilotOut {
   std::uint64_t seq = 0;
-  std::int64_t t_sample_ns = 0;       // the pilot task's release
+  std::int64_t t_sample_ns = 0;  // the pilot task's release
   std::array<double, 4> stick{0.0, 0.0, 0.5, 0.0};
   int phase = 0;
   std::array<double, 3> target_m{};
@@ -130,14 +131,14 @@ static_assert(std::is_trivially_copyable_v<PilotOut>);
 // the stick the step flew and, while a human flies, the cockpit's trim
 // buttons and fail-safe, for the AFCS and the control loader.
 struct SelectionOut {
-  std::uint64_t tick = 0;              // of the dynamics step
+  std::uint64_t tick = 0;                           // of the dynamics step
   std::array<double, 4> stick{0.0, 0.0, 0.5, 0.0};  // normalised, before the AFCS
-  bool human_in_control = false;       // the automatic pilot is off or was taken over
-  bool trim_release = false;           // cyclic force-trim release held
-  std::array<std::int8_t, 2> beep{};   // 4-way beep trim: fwd(+)/aft, right(+)/left
-  bool hold_attitude = false;          // inceptor fail-safe "hold_attitude" is active
-  std::uint32_t afcs_modes = 0;        // the IOS's AFCS modes (AfcsBits, with kAfcsSetByIos); 0: the scenario's
-  bool afcs_failed = false;            // an instructor's SAS failure: the AFCS computer gives nothing
+  bool human_in_control = false;                    // the automatic pilot is off or was taken over
+  bool trim_release = false;                        // cyclic force-trim release held
+  std::array<std::int8_t, 2> beep{};                // 4-way beep trim: fwd(+)/aft, right(+)/left
+  bool hold_attitude = false;                       // inceptor fail-safe "hold_attitude" is active
+  std::uint32_t afcs_modes = 0;  // the IOS's AFCS modes (AfcsBits, with kAfcsSetByIos); 0: the scenario's
+  bool afcs_failed = false;      // an instructor's SAS failure: the AFCS computer gives nothing
 };
 static_assert(std::is_trivially_copyable_v<SelectionOut>);
 

@@ -59,8 +59,7 @@ DecodeResult decode_canaerospace(const CanFrame& f, CasMessage& out) noexcept {
       if (f.len != 8) return DecodeResult::kWrongLength;
       v = be16s(&f.data[4]) / 32767.0;
       break;
-    default:
-      return DecodeResult::kWrongType;
+    default: return DecodeResult::kWrongType;
   }
   if (v < -1.0 - kCasRangeMargin || v > 1.0 + kCasRangeMargin) return DecodeResult::kOutOfRange;
   out.value = std::clamp(v, -1.0, 1.0);
@@ -331,7 +330,10 @@ std::string format_candump_line(const CanFrame& f, std::string_view iface) {
 
 // ---- per-device decoder
 CanDeviceDecoder::CanDeviceDecoder(const DeviceSpec& spec)
-    : protocol_(spec.protocol), node_(spec.match.can_node), signals_(spec.signals), axes_(spec.axes),
+    : protocol_(spec.protocol),
+      node_(spec.match.can_node),
+      signals_(spec.signals),
+      axes_(spec.axes),
       buttons_(spec.buttons) {
   const double period_s = std::max(1e-4, spec.period_ms * 1e-3);
   rate_hz_ = spec.flood_max_hz > 0.0 ? spec.flood_max_hz : std::max(1000.0, 4.0 / period_s);

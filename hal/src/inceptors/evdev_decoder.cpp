@@ -183,9 +183,7 @@ EvdevRecording parse_evemu(std::istream& in, const std::string& file_name) {
   EvdevRecording rec;
   std::string line;
   int n = 0;
-  auto fail = [&](const std::string& what) {
-    throw std::runtime_error(fmt::format("{}:{}: {}", file_name, n, what));
-  };
+  auto fail = [&](const std::string& what) { throw std::runtime_error(fmt::format("{}:{}: {}", file_name, n, what)); };
   while (std::getline(in, line)) {
     ++n;
     if (line.empty() || line[0] == '#') continue;

@@ -100,8 +100,7 @@ std::vector<EvdevNodeInfo> list_evdev_nodes(const std::string& dir) {
   return out;
 }
 
-EvdevSource::EvdevSource(const DeviceSpec& spec, std::string dir)
-    : spec_(spec), dir_(std::move(dir)), decoder_(spec) {
+EvdevSource::EvdevSource(const DeviceSpec& spec, std::string dir) : spec_(spec), dir_(std::move(dir)), decoder_(spec) {
   open_matching();
 }
 
@@ -180,7 +179,8 @@ PollStatus EvdevSource::poll(SourceOutput& out, rt::Nanos now) noexcept {
     }
     for (const ButtonBinding& b : spec_.buttons) {
       if (libevdev_has_event_code(dev_, EV_KEY, b.input) != 0) {
-        decoder_.seed_key(static_cast<std::uint16_t>(b.input), libevdev_get_event_value(dev_, EV_KEY, b.input) != 0, now);
+        decoder_.seed_key(static_cast<std::uint16_t>(b.input), libevdev_get_event_value(dev_, EV_KEY, b.input) != 0,
+                          now);
       }
     }
     decoder_.commit(now, out, counters_);

@@ -85,9 +85,9 @@ bool parse_hid_descriptor(const std::uint8_t* data, std::size_t len, HidReportDe
   }
   Globals g;
   std::vector<Globals> stack;
-  std::vector<std::uint32_t> usages;          // local: explicit usages, in order
-  std::vector<UsageRange> ranges;             // local: usage min/max pairs, in order of appearance
-  std::vector<int> order;                     // local: 0 = next explicit usage, 1 = next range
+  std::vector<std::uint32_t> usages;  // local: explicit usages, in order
+  std::vector<UsageRange> ranges;     // local: usage min/max pairs, in order of appearance
+  std::vector<int> order;             // local: 0 = next explicit usage, 1 = next range
   bool have_min = false;
   std::uint32_t pending_min = 0;
   int collection_depth = 0;
@@ -106,7 +106,9 @@ bool parse_hid_descriptor(const std::uint8_t* data, std::size_t len, HidReportDe
     order.clear();
     have_min = false;
   };
-  auto extended = [&](std::uint32_t v, std::uint32_t size) { return size == 4 ? v : ((g.usage_page << 16) | (v & 0xFFFF)); };
+  auto extended = [&](std::uint32_t v, std::uint32_t size) {
+    return size == 4 ? v : ((g.usage_page << 16) | (v & 0xFFFF));
+  };
 
   std::size_t i = 0;
   while (i < len) {
@@ -242,9 +244,7 @@ bool parse_hid_descriptor(const std::uint8_t* data, std::size_t len, HidReportDe
           }
           reset_locals();
           break;
-        default:
-          error = fmt::format("byte {}: unknown main item tag 0x{:x}", i, tag);
-          return false;
+        default: error = fmt::format("byte {}: unknown main item tag 0x{:x}", i, tag); return false;
       }
     } else if (type == 1) {  // global
       switch (tag) {
@@ -255,7 +255,10 @@ bool parse_hid_descriptor(const std::uint8_t* data, std::size_t len, HidReportDe
           g.logical_max_size = size;
           g.logical_max = sval;
           break;
-        case 0x3: case 0x4: case 0x5: case 0x6: break;  // physical min/max, unit exponent, unit
+        case 0x3:
+        case 0x4:
+        case 0x5:
+        case 0x6: break;  // physical min/max, unit exponent, unit
         case 0x7: g.report_size = uval; break;
         case 0x8:
           if (uval == 0 || uval > 255) {
@@ -281,9 +284,7 @@ bool parse_hid_descriptor(const std::uint8_t* data, std::size_t len, HidReportDe
           g = stack.back();
           stack.pop_back();
           break;
-        default:
-          error = fmt::format("byte {}: unknown global item tag 0x{:x}", i, tag);
-          return false;
+        default: error = fmt::format("byte {}: unknown global item tag 0x{:x}", i, tag); return false;
       }
       // Linux (hid-core.c) reads Logical Maximum as unsigned unless Logical
       // Minimum is negative: "0x25 0xFF" after a minimum of 0 means 255.
@@ -383,8 +384,8 @@ HidButtonRef hid_find_button(const HidReportDescriptor& d, std::uint32_t number)
   return {};
 }
 
-bool hid_button_pressed(const HidReportDescriptor& d, const HidButtonRef& b, const std::uint8_t* report, std::size_t len,
-                        bool& pressed) noexcept {
+bool hid_button_pressed(const HidReportDescriptor& d, const HidButtonRef& b, const std::uint8_t* report,
+                        std::size_t len, bool& pressed) noexcept {
   if (b.field < 0) return false;
   const HidField& f = d.fields[static_cast<std::size_t>(b.field)];
   if (!b.in_array) {

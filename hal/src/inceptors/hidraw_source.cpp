@@ -66,7 +66,8 @@ bool HidReportMapper::bind(const DeviceSpec& spec, const HidReportDescriptor& d,
     AxisBinding& b = spec_.axes[i];
     const int f = d.find_usage(b.input >> 16, b.input & 0xFFFF);
     if (f < 0) {
-      error = fmt::format("{}: the device has no usage 0x{:02x}:0x{:02x}", b.input_name, b.input >> 16, b.input & 0xFFFF);
+      error =
+          fmt::format("{}: the device has no usage 0x{:02x}:0x{:02x}", b.input_name, b.input >> 16, b.input & 0xFFFF);
       return false;
     }
     const HidField& field = d.fields[static_cast<std::size_t>(f)];
@@ -245,7 +246,8 @@ bool HidrawSource::open_matching() {
       continue;
     }
     fd_ = fd;
-    found_ = fmt::format("{} \"{}\" {:04x}:{:04x}{}", p, i.name, i.vendor, i.product, i.uniq.empty() ? "" : ":" + i.uniq);
+    found_ =
+        fmt::format("{} \"{}\" {:04x}:{:04x}{}", p, i.name, i.vendor, i.product, i.uniq.empty() ? "" : ":" + i.uniq);
     return true;
   }
   return false;
@@ -282,7 +284,8 @@ PollStatus HidrawSource::poll(SourceOutput& out, rt::Nanos) noexcept {
 }
 
 std::string HidrawSource::describe() const {
-  if (fd_ < 0) return fmt::format("hidraw {} not present{}", spec_.match.describe(), error_.empty() ? "" : ": " + error_);
+  if (fd_ < 0)
+    return fmt::format("hidraw {} not present{}", spec_.match.describe(), error_.empty() ? "" : ": " + error_);
   return fmt::format("hidraw {} ({} input fields, {} buttons)", found_, mapper_.descriptor().fields.size(),
                      mapper_.descriptor().button_count());
 }

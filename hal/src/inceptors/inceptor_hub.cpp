@@ -28,12 +28,9 @@ std::string describe_event(const InceptorEvent& e, const RigSpec& rig) {
       return fmt::format("{:.3f} s: {} valid again [{}]", t, channel_label(e.channel), dev);
     case InceptorEventKind::kFailSafeEngaged:
       return fmt::format("{:.3f} s: fail-safe {} engaged", t, failsafe_name(static_cast<FailSafe>(e.value)));
-    case InceptorEventKind::kFailSafeCleared:
-      return fmt::format("{:.3f} s: fail-safe cleared", t);
-    case InceptorEventKind::kDeviceLost:
-      return fmt::format("{:.3f} s: device {} lost", t, dev);
-    case InceptorEventKind::kDeviceFound:
-      return fmt::format("{:.3f} s: device {} found", t, dev);
+    case InceptorEventKind::kFailSafeCleared: return fmt::format("{:.3f} s: fail-safe cleared", t);
+    case InceptorEventKind::kDeviceLost: return fmt::format("{:.3f} s: device {} lost", t, dev);
+    case InceptorEventKind::kDeviceFound: return fmt::format("{:.3f} s: device {} found", t, dev);
     case InceptorEventKind::kBusStateChanged:
       return fmt::format("{:.3f} s: device {} bus status 0x{:x}", t, dev, e.value);
   }
@@ -56,8 +53,9 @@ InceptorHub::InceptorHub(const RigSpec& rig) : rig_(rig) {
       Channel& c = ch_[static_cast<std::size_t>(b.axis)];
       const double period = b.period_ms > 0.0 ? b.period_ms : dev.period_ms;
       const bool driven = period <= 0.0;
-      if (!driven) c.stale_ns = c.mapped && !c.event_driven ? std::min(c.stale_ns, stale_after_ns(rig_, period))
-                                                            : stale_after_ns(rig_, period);
+      if (!driven)
+        c.stale_ns = c.mapped && !c.event_driven ? std::min(c.stale_ns, stale_after_ns(rig_, period))
+                                                 : stale_after_ns(rig_, period);
       c.event_driven = c.event_driven && driven;
       c.mapped = true;
       c.providers |= 1u << d;
@@ -99,7 +97,8 @@ void InceptorHub::merge(std::size_t device, const SourceOutput& out, rt::Nanos n
     s.t_kernel_ns = v.t_kernel_ns;
     s.device = static_cast<std::uint8_t>(device);
     ++s.updates;
-    ch_[a].t_alive_ns = std::max(ch_[a].t_alive_ns, std::max(v.t_kernel_ns, event_driven_[device] ? now : v.t_kernel_ns));
+    ch_[a].t_alive_ns =
+        std::max(ch_[a].t_alive_ns, std::max(v.t_kernel_ns, event_driven_[device] ? now : v.t_kernel_ns));
     ch_[a].device = static_cast<std::uint8_t>(device);
     if (s.state != ChannelState::kValid) {
       if (s.state == ChannelState::kStale || s.state == ChannelState::kFailed) {

@@ -23,7 +23,10 @@ constexpr std::uint64_t kStopKey = ~std::uint64_t{0} - 1;
 
 InceptorIoThread::InceptorIoThread(const RigSpec& rig, std::vector<std::unique_ptr<InceptorSource>> sources,
                                    IoThreadOptions opt)
-    : hub_(rig), sources_(std::move(sources)), watched_fd_(sources_.size(), -1), opt_(opt),
+    : hub_(rig),
+      sources_(std::move(sources)),
+      watched_fd_(sources_.size(), -1),
+      opt_(opt),
       rescan_ns_(static_cast<rt::Nanos>(std::llround(std::max(10.0, rig.rescan_ms) * 1e6))) {
   if (sources_.size() != rig.devices.size()) throw std::invalid_argument("one source per rig device");
   const rt::Nanos now = rt::monotonic_now();
@@ -56,7 +59,8 @@ std::string InceptorIoThread::start() {
     sched_param sp{};
     sp.sched_priority = opt_.priority;
     const int rc = pthread_setschedparam(thread_.native_handle(), SCHED_FIFO, &sp);
-    if (rc != 0) sched_problem_ = fmt::format("inceptor I/O thread SCHED_FIFO {}: {}", opt_.priority, std::strerror(rc));
+    if (rc != 0)
+      sched_problem_ = fmt::format("inceptor I/O thread SCHED_FIFO {}: {}", opt_.priority, std::strerror(rc));
   }
   if (opt_.cpu >= 0) {
     cpu_set_t set;

@@ -51,9 +51,9 @@ void add_default_bindings(DeviceSpec& d) {
     case DeviceKind::kCan:
     case DeviceKind::kReplayCandump:
       if (d.protocol != CanProtocol::kCanAerospace) return;
-      for (const auto& [axis, id] : {std::pair{Axis::kCyclicX, kCasPitchControl}, std::pair{Axis::kCyclicY, kCasRollControl},
-                                     std::pair{Axis::kPedals, kCasYawControl},
-                                     std::pair{Axis::kCollective, kCasCollectiveControl}}) {
+      for (const auto& [axis, id] :
+           {std::pair{Axis::kCyclicX, kCasPitchControl}, std::pair{Axis::kCyclicY, kCasRollControl},
+            std::pair{Axis::kPedals, kCasYawControl}, std::pair{Axis::kCollective, kCasCollectiveControl}}) {
         AxisBinding b;
         b.axis = axis;
         b.input = id;
@@ -78,8 +78,7 @@ void add_default_bindings(DeviceSpec& d) {
         d.buttons.push_back(b);
       }
       return;
-    default:
-      return;
+    default: return;
   }
 }
 

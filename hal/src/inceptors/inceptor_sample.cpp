@@ -8,12 +8,23 @@ namespace hsim::hal {
 
 namespace {
 constexpr std::array<std::string_view, kAxisCount> kAxisNames = {"cyclic_x", "cyclic_y", "collective", "pedals"};
-constexpr std::array<std::string_view, kButtonCount> kButtonNames = {
-    "trim_release",     "beep_trim_fwd",      "beep_trim_aft",   "beep_trim_left",
-    "beep_trim_right",  "afcs_engage",        "afcs_disengage",  "pedal_trim_release",
-    "collective_trim_release", "collective_beep_up", "collective_beep_down", "altitude_hold",
-    "hover_hold",       "go_around",          "cargo_release",   "radio_ptt",
-    "ics_ptt"};
+constexpr std::array<std::string_view, kButtonCount> kButtonNames = {"trim_release",
+                                                                     "beep_trim_fwd",
+                                                                     "beep_trim_aft",
+                                                                     "beep_trim_left",
+                                                                     "beep_trim_right",
+                                                                     "afcs_engage",
+                                                                     "afcs_disengage",
+                                                                     "pedal_trim_release",
+                                                                     "collective_trim_release",
+                                                                     "collective_beep_up",
+                                                                     "collective_beep_down",
+                                                                     "altitude_hold",
+                                                                     "hover_hold",
+                                                                     "go_around",
+                                                                     "cargo_release",
+                                                                     "radio_ptt",
+                                                                     "ics_ptt"};
 }  // namespace
 
 std::string_view axis_name(Axis a) noexcept { return kAxisNames[static_cast<std::size_t>(a)]; }
@@ -104,4 +115,3 @@ void fill_missing(InceptorSample& into, const InceptorSample& from, std::uint8_t
 }
 
 }  // namespace hsim::hal
-

@@ -20,8 +20,11 @@ std::vector<Keyframe> parse_script(std::istream& in, const std::string& file_nam
     std::vector<std::string> tok;
     for (std::string t; ss >> t;) tok.push_back(t);
     if (tok.empty()) continue;
-    auto fail = [&](const std::string& what) { throw std::runtime_error(fmt::format("{}:{}: {}", file_name, n, what)); };
-    if (tok.size() < 5 || tok.size() > 7) fail("expected: t_s cyclic_x cyclic_y collective pedals [buttons] [step|ramp]");
+    auto fail = [&](const std::string& what) {
+      throw std::runtime_error(fmt::format("{}:{}: {}", file_name, n, what));
+    };
+    if (tok.size() < 5 || tok.size() > 7)
+      fail("expected: t_s cyclic_x cyclic_y collective pedals [buttons] [step|ramp]");
     Keyframe k;
     try {
       k.t_s = std::stod(tok[0]);
@@ -212,8 +215,10 @@ std::string CandumpReplaySource::describe() const {
 
 // ---- evdev replay
 EvdevReplaySource::EvdevReplaySource(const DeviceSpec& spec, std::istream& in, const std::string& file_name)
-    : rec_(parse_evemu(in, file_name)), decoder_(spec),
-      offset_ns_(static_cast<rt::Nanos>(std::llround(spec.time_offset_s * 1e9))), file_(file_name) {
+    : rec_(parse_evemu(in, file_name)),
+      decoder_(spec),
+      offset_ns_(static_cast<rt::Nanos>(std::llround(spec.time_offset_s * 1e9))),
+      file_(file_name) {
   for (const auto& a : rec_.abs) decoder_.set_abs_range(a.code, a.min, a.max);
 }
 

@@ -40,8 +40,8 @@ bool parse_udp_peer(const std::string& text, UdpPeer& out) noexcept {
 UdpInceptorSource::UdpInceptorSource(const DeviceSpec& spec) : spec_(spec) {
   in_addr a{};
   if (inet_pton(AF_INET, spec.bind_address.c_str(), &a) != 1) {
-    throw std::runtime_error(fmt::format("udp device {}: bind address '{}' is not an IPv4 address", spec.name,
-                                         spec.bind_address));
+    throw std::runtime_error(
+        fmt::format("udp device {}: bind address '{}' is not an IPv4 address", spec.name, spec.bind_address));
   }
   bind_addr_ = a.s_addr;
   for (const std::string& p : spec.peers) {

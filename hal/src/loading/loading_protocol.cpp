@@ -21,7 +21,8 @@ bool check(std::span<const std::uint8_t> in, LoaderPacketType t, std::size_t siz
 }  // namespace
 
 std::uint8_t packet_type(std::span<const std::uint8_t> in) noexcept {
-  if (in.size() < 8 || std::memcmp(in.data(), "HSCL", 4) != 0 || get_u16(in.data() + 4) != kLoaderProtocolVersion) return 0;
+  if (in.size() < 8 || std::memcmp(in.data(), "HSCL", 4) != 0 || get_u16(in.data() + 4) != kLoaderProtocolVersion)
+    return 0;
   return in[6];
 }
 

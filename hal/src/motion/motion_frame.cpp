@@ -103,15 +103,22 @@ std::optional<FrameFormat> parse_frame_format(std::string_view s, std::string& e
       const int ch = channel_of(parts[0]);
       if (ch < 0) return fail("unknown channel '" + std::string(parts[0]) + "'");
       int bits = 0;
-      if (parts[1] == "8") bits = 8;
-      else if (parts[1] == "16") bits = 16;
-      else if (parts[1] == "24") bits = 24;
-      else return fail("bits must be 8, 16 or 24 (got '" + std::string(parts[1]) + "')");
+      if (parts[1] == "8")
+        bits = 8;
+      else if (parts[1] == "16")
+        bits = 16;
+      else if (parts[1] == "24")
+        bits = 24;
+      else
+        return fail("bits must be 8, 16 or 24 (got '" + std::string(parts[1]) + "')");
       FrameField fld{FrameField::Kind::kBinaryBE, 0, static_cast<std::uint8_t>(ch), static_cast<std::uint8_t>(bits)};
       if (parts.size() == 3) {
-        if (parts[2] == "le") fld.kind = FrameField::Kind::kBinaryLE;
-        else if (parts[2] == "dec") fld.kind = FrameField::Kind::kDecimal;
-        else if (parts[2] != "be") return fail("encoding must be be, le or dec (got '" + std::string(parts[2]) + "')");
+        if (parts[2] == "le")
+          fld.kind = FrameField::Kind::kBinaryLE;
+        else if (parts[2] == "dec")
+          fld.kind = FrameField::Kind::kDecimal;
+        else if (parts[2] != "be")
+          return fail("encoding must be be, le or dec (got '" + std::string(parts[2]) + "')");
       }
       f.fields.push_back(fld);
       i = end + 1;
@@ -120,9 +127,12 @@ std::optional<FrameFormat> parse_frame_format(std::string_view s, std::string& e
     }
   }
   for (const FrameField& fld : f.fields) {
-    if (fld.kind == FrameField::Kind::kLiteral) f.size_bytes += 1;
-    else if (fld.kind == FrameField::Kind::kDecimal) f.size_bytes += static_cast<std::size_t>(decimal_digits(fld.bits));
-    else f.size_bytes += fld.bits / 8u;
+    if (fld.kind == FrameField::Kind::kLiteral)
+      f.size_bytes += 1;
+    else if (fld.kind == FrameField::Kind::kDecimal)
+      f.size_bytes += static_cast<std::size_t>(decimal_digits(fld.bits));
+    else
+      f.size_bytes += fld.bits / 8u;
   }
   if (f.fields.empty()) {
     error = "empty format";

@@ -48,7 +48,8 @@ bool MotionSender::step(const MotionSample& s, std::int64_t now_ns) noexcept {
     v.fill(0.5);
     for (std::size_t i = 0; i < 6; ++i) v[kChannelL1 + i] = normalise(s.length_m[i], c_.min_length_m, c_.max_length_m);
     for (std::size_t i = 0; i < 3; ++i) v[kChannelSurge + i] = normalise(s.pose[i], -c_.pose_range_m, c_.pose_range_m);
-    for (std::size_t i = 3; i < 6; ++i) v[kChannelSurge + i] = normalise(s.pose[i], -c_.pose_range_rad, c_.pose_range_rad);
+    for (std::size_t i = 3; i < 6; ++i)
+      v[kChannelSurge + i] = normalise(s.pose[i], -c_.pose_range_rad, c_.pose_range_rad);
     n = format_frame(format_, v, buf_);
   } else {
     MotionDatagram d;

@@ -35,7 +35,8 @@ std::string UdpEndpoint::open(const std::string& bind_host, std::uint16_t bind_p
   bound_host_ = bind_host.empty() ? "127.0.0.1" : bind_host;
   if (!resolve(bind_host, bind_port, a)) return "bad bind address '" + bind_host + "' (IPv4 dotted quad expected)";
   if (::bind(fd_, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0) {
-    const std::string e = std::string("bind ") + bind_host + ":" + std::to_string(bind_port) + ": " + std::strerror(errno);
+    const std::string e =
+        std::string("bind ") + bind_host + ":" + std::to_string(bind_port) + ": " + std::strerror(errno);
     close();
     return e;
   }
@@ -57,7 +58,8 @@ std::string UdpEndpoint::connect_to(const std::string& host, std::uint16_t port)
 bool UdpEndpoint::send(std::span<const std::uint8_t> data) noexcept { return has_dest_ && send_to(data, dest_); }
 
 bool UdpEndpoint::send_to(std::span<const std::uint8_t> data, const sockaddr_in& to) noexcept {
-  const ssize_t n = ::sendto(fd_, data.data(), data.size(), MSG_DONTWAIT, reinterpret_cast<const sockaddr*>(&to), sizeof to);
+  const ssize_t n =
+      ::sendto(fd_, data.data(), data.size(), MSG_DONTWAIT, reinterpret_cast<const sockaddr*>(&to), sizeof to);
   return n == static_cast<ssize_t>(data.size());
 }
 

@@ -61,32 +61,32 @@ std::size_t encode_hsim_visual(const VisualFrame& f, std::span<std::byte, kHsimV
   w.f64(h.cyclic_lateral);                               // 384
   w.f64(h.pedals);                                       // 392
   const VisualShip& s = f.ship;
-  w.f64(s.latitude_rad);                                 // 400
-  w.f64(s.longitude_rad);                                // 408
-  w.f64(s.altitude_m);                                   // 416
-  w.f64s(s.position_ned_m);                              // 424
-  w.f64s(s.q_world_ship);                                // 448
-  w.f64(s.roll_rad);                                     // 480
-  w.f64(s.pitch_rad);                                    // 488
-  w.f64(s.yaw_rad);                                      // 496
-  w.f64s(s.velocity_ned_mps);                            // 504
-  w.f64s(s.omega_world_radps);                           // 528
-  w.f64s(s.spot_position_ned_m);                         // 552
-  w.f64s(s.spot_velocity_ned_mps);                       // 576
+  w.f64(s.latitude_rad);            // 400
+  w.f64(s.longitude_rad);           // 408
+  w.f64(s.altitude_m);              // 416
+  w.f64s(s.position_ned_m);         // 424
+  w.f64s(s.q_world_ship);           // 448
+  w.f64(s.roll_rad);                // 480
+  w.f64(s.pitch_rad);               // 488
+  w.f64(s.yaw_rad);                 // 496
+  w.f64s(s.velocity_ned_mps);       // 504
+  w.f64s(s.omega_world_radps);      // 528
+  w.f64s(s.spot_position_ned_m);    // 552
+  w.f64s(s.spot_velocity_ned_mps);  // 576
   const VisualHud& u = f.hud;
-  w.f64(u.airspeed_mps);                                 // 600
-  w.f64(u.radar_height_m);                               // 608
-  w.f64(u.vertical_speed_mps);                           // 616
-  w.f64(u.torque_fraction);                              // 624
-  w.f64(u.deck_roll_rad);                                // 632
-  w.f64(u.deck_pitch_rad);                               // 640
-  w.f64(u.landing_period_remaining_s);                   // 648
-  w.f64(u.distance_to_spot_m);                           // 656
-  w.f64(u.bearing_to_spot_rad);                          // 664
-  w.u32(static_cast<std::uint32_t>(u.landing_cue));      // 672
-  w.u32(0);                                              // 676 reserved
-  w.f64(f.utc_s);                                        // 680 (version 2)
-  return 4 + w.size();                                   // 688
+  w.f64(u.airspeed_mps);                             // 600
+  w.f64(u.radar_height_m);                           // 608
+  w.f64(u.vertical_speed_mps);                       // 616
+  w.f64(u.torque_fraction);                          // 624
+  w.f64(u.deck_roll_rad);                            // 632
+  w.f64(u.deck_pitch_rad);                           // 640
+  w.f64(u.landing_period_remaining_s);               // 648
+  w.f64(u.distance_to_spot_m);                       // 656
+  w.f64(u.bearing_to_spot_rad);                      // 664
+  w.u32(static_cast<std::uint32_t>(u.landing_cue));  // 672
+  w.u32(0);                                          // 676 reserved
+  w.f64(f.utc_s);                                    // 680 (version 2)
+  return 4 + w.size();                               // 688
 }
 
 void set_hsim_visual_send_time(std::span<std::byte, kHsimVisualBytes> packet, std::int64_t t_ns) noexcept {

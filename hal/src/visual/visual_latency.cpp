@@ -47,9 +47,17 @@ LatencyFrame LatencyMonitor::add(const VisualFrame& f, rt::Nanos send_end_ns) no
     r.violation = true;
     r.cause = LatencyCause::kLongStep;
     rt::Nanos largest = r.step_cpu_ns;
-    if (r.step_preempted_ns > largest) { largest = r.step_preempted_ns; r.cause = LatencyCause::kPreemption; }
-    if (r.release_wait_ns > largest) { largest = r.release_wait_ns; r.cause = LatencyCause::kLateRelease; }
-    if (r.send_ns > largest) { r.cause = LatencyCause::kSlowSend; }
+    if (r.step_preempted_ns > largest) {
+      largest = r.step_preempted_ns;
+      r.cause = LatencyCause::kPreemption;
+    }
+    if (r.release_wait_ns > largest) {
+      largest = r.release_wait_ns;
+      r.cause = LatencyCause::kLateRelease;
+    }
+    if (r.send_ns > largest) {
+      r.cause = LatencyCause::kSlowSend;
+    }
     ++violations_;
     ++by_cause_[static_cast<std::size_t>(r.cause)];
   }

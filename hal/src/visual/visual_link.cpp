@@ -153,7 +153,9 @@ bool VisualLink::transmit(Destination& d, const Packet& p, VisualSendResult& r) 
   const std::int64_t t_end = rt::monotonic_now();
   if (first_of_frame) r.first_send_end_ns = t_end;
   r.last_send_end_ns = t_end;
-  auto bump = [](std::atomic<std::uint64_t>& c) { c.store(c.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed); };
+  auto bump = [](std::atomic<std::uint64_t>& c) {
+    c.store(c.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+  };
   if (n == static_cast<ssize_t>(p.size)) {
     bump(d.stats.datagrams_sent);
     ++r.datagrams_sent;

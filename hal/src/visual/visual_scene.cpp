@@ -35,53 +35,53 @@ void put3(LeWriter& w, const std::array<double, 3>& v) noexcept { w.f64s(v); }
 std::size_t encode_hsim_scene(const VisualScene& s, std::span<std::byte, kHsimSceneBytes> out) noexcept {
   std::memcpy(out.data(), kHsimSceneMagic.data(), 4);  // 0 magic "HSVD"
   LeWriter w(out.data() + 4);
-  w.u16(kHsimSceneVersion);                            // 4
-  w.u16(static_cast<std::uint16_t>(kHsimSceneBytes));  // 6
-  w.u64(s.run_id);                                     // 8
-  w.u32(s.revision);                                   // 16
+  w.u16(kHsimSceneVersion);                                  // 4
+  w.u16(static_cast<std::uint16_t>(kHsimSceneBytes));        // 6
+  w.u64(s.run_id);                                           // 8
+  w.u32(s.revision);                                         // 16
   w.u32(s.heli.rotor_clockwise ? kFlagRotorClockwise : 0u);  // 20 flags
-  w.raw(s.scenario.data(), kSceneNameBytes);           // 24
-  w.raw(s.aircraft.data(), kSceneNameBytes);           // 72
-  w.raw(s.ship_name.data(), kSceneNameBytes);          // 120
-  w.f64(s.origin_latitude_rad);                        // 168
-  w.f64(s.origin_longitude_rad);                       // 176
-  w.f64(s.origin_altitude_m);                          // 184
-  w.f64(s.max_torque_fraction);                        // 192
+  w.raw(s.scenario.data(), kSceneNameBytes);                 // 24
+  w.raw(s.aircraft.data(), kSceneNameBytes);                 // 72
+  w.raw(s.ship_name.data(), kSceneNameBytes);                // 120
+  w.f64(s.origin_latitude_rad);                              // 168
+  w.f64(s.origin_longitude_rad);                             // 176
+  w.f64(s.origin_altitude_m);                                // 184
+  w.f64(s.max_torque_fraction);                              // 192
   const VisualSceneSea& a = s.sea;
-  w.u32(static_cast<std::uint32_t>(a.spectrum));       // 200
-  w.u32(a.n_frequencies);                              // 204
-  w.u32(a.n_directions);                               // 208
-  w.u32(0);                                            // 212 reserved
-  w.u64(a.seed);                                       // 216
-  w.f64(a.hs_m);                                       // 224
-  w.f64(a.tp_s);                                       // 232
-  w.f64(a.gamma);                                      // 240
-  w.f64(a.toward_deg);                                 // 248
-  w.f64(a.spreading_s);                                // 256
-  w.f64(a.omega_min_over_peak);                        // 264
-  w.f64(a.omega_max_over_peak);                        // 272
+  w.u32(static_cast<std::uint32_t>(a.spectrum));  // 200
+  w.u32(a.n_frequencies);                         // 204
+  w.u32(a.n_directions);                          // 208
+  w.u32(0);                                       // 212 reserved
+  w.u64(a.seed);                                  // 216
+  w.f64(a.hs_m);                                  // 224
+  w.f64(a.tp_s);                                  // 232
+  w.f64(a.gamma);                                 // 240
+  w.f64(a.toward_deg);                            // 248
+  w.f64(a.spreading_s);                           // 256
+  w.f64(a.omega_min_over_peak);                   // 264
+  w.f64(a.omega_max_over_peak);                   // 272
   const VisualSceneShip& sh = s.ship;
-  w.f64(sh.length_pp_m);                               // 280
-  w.f64(sh.beam_m);                                    // 288
-  w.f64(sh.draught_m);                                 // 296
-  put3(w, sh.spot_ship_m);                             // 304
-  w.f64(sh.deck_x_aft_m);                              // 328
-  w.f64(sh.deck_x_fwd_m);                              // 336
-  w.f64(sh.deck_half_width_m);                         // 344
+  w.f64(sh.length_pp_m);        // 280
+  w.f64(sh.beam_m);             // 288
+  w.f64(sh.draught_m);          // 296
+  put3(w, sh.spot_ship_m);      // 304
+  w.f64(sh.deck_x_aft_m);       // 328
+  w.f64(sh.deck_x_fwd_m);       // 336
+  w.f64(sh.deck_half_width_m);  // 344
   const VisualSceneAircraft& h = s.heli;
-  w.u32(h.blade_count);                                // 352
-  w.u32(h.tail_blade_count);                           // 356
-  w.f64(h.rotor_radius_m);                             // 360
-  w.f64(h.shaft_tilt_fwd_rad);                         // 368
-  put3(w, h.hub_body_m);                               // 376
-  w.f64(h.tail_rotor_radius_m);                        // 400
-  put3(w, h.tail_hub_body_m);                          // 408
-  put3(w, h.pilot_eye_body_m);                         // 432
-  put3(w, h.nose_gear_body_m);                         // 456
-  put3(w, h.main_gear_body_m);                         // 480
-  w.f64(h.rotor_omega_nominal_radps);                  // 504
-  w.f64(s.dynamics_dt_s);                              // 512
-  return 4 + w.size();                                 // 520
+  w.u32(h.blade_count);                // 352
+  w.u32(h.tail_blade_count);           // 356
+  w.f64(h.rotor_radius_m);             // 360
+  w.f64(h.shaft_tilt_fwd_rad);         // 368
+  put3(w, h.hub_body_m);               // 376
+  w.f64(h.tail_rotor_radius_m);        // 400
+  put3(w, h.tail_hub_body_m);          // 408
+  put3(w, h.pilot_eye_body_m);         // 432
+  put3(w, h.nose_gear_body_m);         // 456
+  put3(w, h.main_gear_body_m);         // 480
+  w.f64(h.rotor_omega_nominal_radps);  // 504
+  w.f64(s.dynamics_dt_s);              // 512
+  return 4 + w.size();                 // 520
 }
 
 const char* to_string(SceneDecodeStatus s) noexcept {
@@ -91,7 +91,9 @@ const char* to_string(SceneDecodeStatus s) noexcept {
     case SceneDecodeStatus::kBadMagic: return "magic is not HSVD";
     case SceneDecodeStatus::kBadVersion: return "unsupported version";
     case SceneDecodeStatus::kBadLength: return "length field does not match the datagram or the version";
-    case SceneDecodeStatus::kBadValue: return "an unknown flag, a name without its NUL, an unknown spectrum, a blade count over 8 or a real that is not finite";
+    case SceneDecodeStatus::kBadValue:
+      return "an unknown flag, a name without its NUL, an unknown spectrum, a blade count over 8 or a real that is not "
+             "finite";
   }
   return "?";
 }
@@ -157,13 +159,30 @@ SceneDecodeStatus decode_hsim_scene(std::span<const std::byte> d, VisualScene& o
   r.f64s(h.main_gear_body_m);
   h.rotor_omega_nominal_radps = r.f64();
   s.dynamics_dt_s = r.f64();
-  const bool ok = (flags & ~kFlagRotorClockwise) == 0 && named(s.scenario) && named(s.aircraft) && named(s.ship_name) && a.spectrum <= SceneSpectrum::kCalm &&
-                  h.blade_count <= 8 && h.tail_blade_count <= 8 &&
-                  finite({s.origin_latitude_rad, s.origin_longitude_rad, s.origin_altitude_m, s.max_torque_fraction,
-                          a.hs_m, a.tp_s, a.gamma, a.toward_deg, a.spreading_s, a.omega_min_over_peak,
-                          a.omega_max_over_peak, sh.length_pp_m, sh.beam_m, sh.draught_m, sh.deck_x_aft_m,
-                          sh.deck_x_fwd_m, sh.deck_half_width_m, h.rotor_radius_m, h.shaft_tilt_fwd_rad,
-                          h.tail_rotor_radius_m, h.rotor_omega_nominal_radps, s.dynamics_dt_s}) &&
+  const bool ok = (flags & ~kFlagRotorClockwise) == 0 && named(s.scenario) && named(s.aircraft) && named(s.ship_name) &&
+                  a.spectrum <= SceneSpectrum::kCalm && h.blade_count <= 8 && h.tail_blade_count <= 8 &&
+                  finite({s.origin_latitude_rad,
+                          s.origin_longitude_rad,
+                          s.origin_altitude_m,
+                          s.max_torque_fraction,
+                          a.hs_m,
+                          a.tp_s,
+                          a.gamma,
+                          a.toward_deg,
+                          a.spreading_s,
+                          a.omega_min_over_peak,
+                          a.omega_max_over_peak,
+                          sh.length_pp_m,
+                          sh.beam_m,
+                          sh.draught_m,
+                          sh.deck_x_aft_m,
+                          sh.deck_x_fwd_m,
+                          sh.deck_half_width_m,
+                          h.rotor_radius_m,
+                          h.shaft_tilt_fwd_rad,
+                          h.tail_rotor_radius_m,
+                          h.rotor_omega_nominal_radps,
+                          s.dynamics_dt_s}) &&
                   finite3(sh.spot_ship_m) && finite3(h.hub_body_m) && finite3(h.tail_hub_body_m) &&
                   finite3(h.pilot_eye_body_m) && finite3(h.nose_gear_body_m) && finite3(h.main_gear_body_m);
   if (!ok) return SceneDecodeStatus::kBadValue;

@@ -27,8 +27,8 @@ double heading_deg(double yaw_rad) noexcept {
 
 std::size_t encode_vehx(const VehxPose& v, std::span<std::byte, kXPlaneVehxBytes> out) noexcept {
   std::byte* p = out.data();
-  std::memcpy(p, "VEHX", 4);  // 0 label
-  p[4] = std::byte{0};        // 4 NUL
+  std::memcpy(p, "VEHX", 4);                                    // 0 label
+  p[4] = std::byte{0};                                          // 4 NUL
   bytes::put_le32(p + 5, static_cast<std::uint32_t>(v.index));  // 5 int p
   bytes::put_le_f64(p + 9, v.latitude_deg);                     // 9 dat_lat
   bytes::put_le_f64(p + 17, v.longitude_deg);                   // 17 dat_lon
@@ -64,8 +64,8 @@ VehxPose vehx_ship(const VisualFrame& f, std::int32_t index) noexcept {
 std::size_t encode_dref(float value, std::string_view path, std::span<std::byte, kXPlaneDrefBytes> out) noexcept {
   if (path.empty() || path.size() >= kXPlaneDrefPathBytes) return 0;
   std::byte* p = out.data();
-  std::memcpy(p, "DREF", 4);  // 0 label
-  p[4] = std::byte{0};        // 4 NUL
+  std::memcpy(p, "DREF", 4);        // 0 label
+  p[4] = std::byte{0};              // 4 NUL
   bytes::put_le_f32(p + 5, value);  // 5 xflt var
   // 9 xchr dref_path[500]: the path, its NUL, then spaces to the end (the
   // document: "DREF0+(4byte value)+dref_path+0+spaces to complete to 509 bytes").

@@ -135,8 +135,8 @@ Output step(const Params& p, State& st, const ModeRequest& modes, const PilotInp
     }
   }
   if (want_att) {
-    target[kLon] += g.k_theta * (s.pitch_rad - theta_ref);   // nose above reference -> forward stick
-    target[kLat] += g.k_phi * (phi_ref - s.roll_rad);        // rolled left of reference -> right stick
+    target[kLon] += g.k_theta * (s.pitch_rad - theta_ref);  // nose above reference -> forward stick
+    target[kLat] += g.k_phi * (phi_ref - s.roll_rad);       // rolled left of reference -> right stick
   }
   if (want_alt && !pilot.hands_on_collective) {
     const double eh = st.alt_ref_m - alt_now;

@@ -43,9 +43,7 @@ void ShipAirwake::update(const ShipFrame& ship, const Vec3& wind_ned_mps, double
   }
 }
 
-Vec3 ShipAirwake::to_ship(const Vec3& p_ned_m) const noexcept {
-  return to_ship_ * (p_ned_m - ship_.origin_ned_m);
-}
+Vec3 ShipAirwake::to_ship(const Vec3& p_ned_m) const noexcept { return to_ship_ * (p_ned_m - ship_.origin_ned_m); }
 
 // The table's departure and the turbulence at a point, both in ship
 // (yawed) axes and in m/s.

@@ -30,19 +30,19 @@ bool finite_quat(const frames::Quat& q) noexcept {
 
 }  // namespace
 
-double flores_hysteresis_factor(double restitution) noexcept {
-  return 8.0 * (1.0 - restitution) / (5.0 * restitution);
-}
+double flores_hysteresis_factor(double restitution) noexcept { return 8.0 * (1.0 - restitution) / (5.0 * restitution); }
 
 double exact_hysteresis_factor(double restitution) noexcept {
   const double e = restitution;
   if (!(e > 0.0) || e >= 1.0) return 0.0;
-  double lo = 1e-9;                     // residual < 0 just above chi = 0
+  double lo = 1e-9;                       // residual < 0 just above chi = 0
   double hi = (1.0 / e) * (1.0 - 1e-15);  // residual -> +inf at chi = 1 / e
   for (int i = 0; i < 200 && hi - lo > 1e-14 * hi; ++i) {
     const double mid = 0.5 * (lo + hi);
-    if (restitution_residual(mid, e) < 0.0) lo = mid;
-    else hi = mid;
+    if (restitution_residual(mid, e) < 0.0)
+      lo = mid;
+    else
+      hi = mid;
   }
   return 0.5 * (lo + hi);
 }
@@ -53,8 +53,10 @@ double effective_restitution(double chi) noexcept {
   double hi = std::min(1.0, (1.0 / chi) * (1.0 - 1e-15));
   for (int i = 0; i < 200 && hi - lo > 1e-15; ++i) {
     const double mid = 0.5 * (lo + hi);
-    if (restitution_residual(chi, mid) < 0.0) lo = mid;
-    else hi = mid;
+    if (restitution_residual(chi, mid) < 0.0)
+      lo = mid;
+    else
+      hi = mid;
   }
   return 0.5 * (lo + hi);
 }
@@ -64,7 +66,8 @@ double stiffness_from_static(double static_load_N, double static_deflection_m) n
 }
 
 double LegParams::hysteresis_factor() const noexcept {
-  return hysteresis == Hysteresis::kExact ? exact_hysteresis_factor(restitution) : flores_hysteresis_factor(restitution);
+  return hysteresis == Hysteresis::kExact ? exact_hysteresis_factor(restitution)
+                                          : flores_hysteresis_factor(restitution);
 }
 
 double LegParams::static_deflection_m() const noexcept {
@@ -93,9 +96,7 @@ ContactModel::ContactModel(const std::vector<LegParams>& legs, ContactOptions op
   }
   for (std::size_t i = 0; i < legs.size(); ++i) {
     const LegParams& p = legs[i];
-    const auto bad = [&](const char* what) {
-      throw std::invalid_argument("contact: leg '" + p.name + "': " + what);
-    };
+    const auto bad = [&](const char* what) { throw std::invalid_argument("contact: leg '" + p.name + "': " + what); };
     if (!finite3(p.position_body_m)) bad("position not finite");
     if (!(p.stiffness_N_per_m1p5 > 0.0) || !std::isfinite(p.stiffness_N_per_m1p5)) bad("stiffness must be > 0");
     if (!(p.static_load_N > 0.0) || !std::isfinite(p.static_load_N)) bad("static load must be > 0");
@@ -288,8 +289,10 @@ ContactResult ContactModel::evaluate(ContactState& state, const common::BodyKine
       // Friction: elasto-plastic bristle in wheel axes with an elliptic limit.
       Vec3 e_r = d_w - n_down * n_down.dot(d_w);
       const double e_r_norm = e_r.norm();
-      if (e_r_norm > 1e-6) e_r /= e_r_norm;
-      else e_r = (R_wd.col(0) - n_down * n_down.dot(R_wd.col(0))).normalized();
+      if (e_r_norm > 1e-6)
+        e_r /= e_r_norm;
+      else
+        e_r = (R_wd.col(0) - n_down * n_down.dot(R_wd.col(0))).normalized();
       const Vec3 e_s = n_down.cross(e_r);
       const double u_r = v_t.dot(e_r);
       const double u_s = v_t.dot(e_s);
@@ -300,8 +303,14 @@ ContactResult ContactModel::evaluate(ContactState& state, const common::BodyKine
       double z_s = ls.bristle_side_m + u_s * h;
       double f_r = -p.tangential_stiffness_N_per_m * z_r;
       double f_s = -p.tangential_stiffness_N_per_m * z_s;
-      if (lim_r <= 0.0) { f_r = 0.0; z_r = 0.0; }
-      if (lim_s <= 0.0) { f_s = 0.0; z_s = 0.0; }
+      if (lim_r <= 0.0) {
+        f_r = 0.0;
+        z_r = 0.0;
+      }
+      if (lim_s <= 0.0) {
+        f_s = 0.0;
+        z_s = 0.0;
+      }
       const auto ellipse = [&](double a, double b) {
         const double xa = lim_r > 0.0 ? a / lim_r : 0.0;
         const double xb = lim_s > 0.0 ? b / lim_s : 0.0;

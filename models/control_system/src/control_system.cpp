@@ -16,7 +16,8 @@ common::Validation ControlSystemParams::validate() const {
 ControlSystem::ControlSystem(const ControlSystemParams& p, double dt_s)
     : p_(p),
       plate_(p.swashplate),
-      main_{Actuator(p.main_actuators[0], dt_s), Actuator(p.main_actuators[1], dt_s), Actuator(p.main_actuators[2], dt_s)},
+      main_{Actuator(p.main_actuators[0], dt_s), Actuator(p.main_actuators[1], dt_s),
+            Actuator(p.main_actuators[2], dt_s)},
       tail_(p.tail_actuator, dt_s),
       inceptor_delay_(p.inceptor_delay_ticks),
       actuator_delay_(p.actuator_delay_ticks) {

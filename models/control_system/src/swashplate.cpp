@@ -42,7 +42,10 @@ common::Validation SwashplateParams::validate() const {
 }
 
 Swashplate::Swashplate(const SwashplateParams& p)
-    : p_(p), to_h_(mixing(p.actuator_azimuth_deg)), to_c_(to_h_.inverse()), cos_g_(std::cos(p.phase_deg * kDeg)),
+    : p_(p),
+      to_h_(mixing(p.actuator_azimuth_deg)),
+      to_c_(to_h_.inverse()),
+      cos_g_(std::cos(p.phase_deg * kDeg)),
       sin_g_(std::sin(p.phase_deg * kDeg)) {}
 
 std::array<double, 3> Swashplate::extensions(const CyclicPitch& s) const noexcept {

@@ -46,20 +46,20 @@ AirframeLoads AirframeModel::loads(const AirframeInput& in) const noexcept {
     const double f = wk.blade_force_rotor_N.norm();
     const double radius = rotor_radius_m_;
     if (v_i > 0.0 && f > 0.0 && wk.thrust_N > 0.0) {
-      const Vec3 down = -wk.blade_force_rotor_N / f;                           // the induced velocity's direction
+      const Vec3 down = -wk.blade_force_rotor_N / f;  // the induced velocity's direction
       const Vec3 conv = -wk.hub_velocity_rotor_mps + v_i * down;
       const Vec3 pos = body_to_hub_ * (hs.position_body_m - hub_position_body_m_);
       const double depth = pos.dot(down), sink = conv.dot(down);  // below the disc; the wake's speed away from it
       if (depth > 0.0 && sink > 1e-6) {
         const double t_reach = depth / sink;
-        const Vec3 at_disc = pos - t_reach * conv;                 // where that line crosses the disc plane
+        const Vec3 at_disc = pos - t_reach * conv;  // where that line crosses the disc plane
         const double r = at_disc.norm();
         const double edge = std::clamp((radius - r) / (0.1 * radius), 0.0, 1.0);
-        const double inside = edge * edge * (3.0 - 2.0 * edge);    // smooth at both ends
+        const double inside = edge * edge * (3.0 - 2.0 * edge);  // smooth at both ends
         if (inside > 0.0) {
-          const double s = t_reach * conv.norm();                  // distance downstream along the wake
+          const double s = t_reach * conv.norm();  // distance downstream along the wake
           const double w = hs.main_rotor_wake_factor * v_i * (1.0 + s / std::sqrt(s * s + radius * radius)) * inside;
-          v -= body_to_hub_.transpose() * (w * down);              // the air moves down past the surface
+          v -= body_to_hub_.transpose() * (w * down);  // the air moves down past the surface
           a.hs_downwash_mps = w;
           a.hs_in_wake = inside;
         }
@@ -88,7 +88,8 @@ AirframeLoads AirframeModel::loads(const AirframeInput& in) const noexcept {
   if (fu.wake_download_factor > 0) {
     const double lam_tot = wk.inflow + wk.climb_inflow;
     const double skew = lam_tot * lam_tot / std::max(wk.advance_ratio * wk.advance_ratio + lam_tot * lam_tot, 1e-9);
-    const Vec3 wake_hub(0.0, 0.0, fu.wake_download_factor * 2.0 * std::max(wk.inflow_at_disc, 0.0) * wk.tip_speed_mps * skew);
+    const Vec3 wake_hub(0.0, 0.0,
+                        fu.wake_download_factor * 2.0 * std::max(wk.inflow_at_disc, 0.0) * wk.tip_speed_mps * skew);
     wv += body_to_hub_.transpose() * wake_hub;
   }
   const double wn = wv.norm();

@@ -83,7 +83,6 @@ RotorKinematics MainRotorModel::kinematics(const RotorState& x, const BodyMotion
   return ev;
 }
 
-
 void MainRotorModel::loads(const RotorState& x, const BladeAngles& controls, const BodyMotion& body,
                            const RotorKinematics& kin, double rho, const RotorAir* air, RotorLoads& rl) const noexcept {
   BladeFrames bf;
@@ -242,7 +241,8 @@ void MainRotorModel::blade_loads(const RotorState& x, const RotorKinematics& ev,
     // acceleration's Jacobian is j_ah = [I, -skew(r_h), -(r_h x up)], the
     // rotor's angular acceleration's [0, I, up].
     const Vec3 alpha0 = ev.alpha_tot0 - dzeta * ev.w_h.cross(up) - dbeta * w_lag.cross(e_t1);  // + [0 I up] z
-    const Vec3 a_h0 = ev.a_hub0 + ev.alpha_tot0.cross(r_h) + ev.w_tot.cross(ev.w_tot.cross(r_h));  // specific (gravity removed)
+    const Vec3 a_h0 =
+        ev.a_hub0 + ev.alpha_tot0.cross(r_h) + ev.w_tot.cross(ev.w_tot.cross(r_h));  // specific (gravity removed)
     const Vec3 rh_x_up = r_h.cross(up);
     const Vec3 inertial0 = -s_b * b.cross(a_h0) - i_b * b.cross(w_b) * w_b.dot(b);
     const double q_beta = -m.flap_spring_Nmprad * beta;

@@ -8,11 +8,16 @@
 namespace hsim::heli {
 
 bool parse_axis(const std::string& name, Axis& out) noexcept {
-  if (name == "longitudinal") out = Axis::longitudinal;
-  else if (name == "lateral") out = Axis::lateral;
-  else if (name == "collective") out = Axis::collective;
-  else if (name == "pedal") out = Axis::pedal;
-  else return false;
+  if (name == "longitudinal")
+    out = Axis::longitudinal;
+  else if (name == "lateral")
+    out = Axis::lateral;
+  else if (name == "collective")
+    out = Axis::collective;
+  else if (name == "pedal")
+    out = Axis::pedal;
+  else
+    return false;
   return true;
 }
 
@@ -54,8 +59,10 @@ DoubletResult fly_doublet(const Model& model, const TrimResult& trim, const Trim
   for (int i = 0; i <= n; ++i) {
     const double t = s.time_s - t0;
     double delta = 0.0;
-    if (t >= spec.start_s && t < spec.start_s + spec.width_s) delta = spec.amplitude;
-    else if (t >= spec.start_s + spec.width_s && t < spec.start_s + 2.0 * spec.width_s) delta = -spec.amplitude;
+    if (t >= spec.start_s && t < spec.start_s + spec.width_s)
+      delta = spec.amplitude;
+    else if (t >= spec.start_s + spec.width_s && t < spec.start_s + 2.0 * spec.width_s)
+      delta = -spec.amplitude;
     PilotControls pc = trim.pilot;
     switch (spec.axis) {
       case Axis::longitudinal: pc.long_cyclic += delta; break;

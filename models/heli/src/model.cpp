@@ -75,8 +75,9 @@ Eigen::Matrix3d skew3(const Vec3& a) noexcept { return frames::skew(a); }
 bool finite_inputs(const Inputs& in) noexcept {
   return std::isfinite(in.controls.theta0_rad) && std::isfinite(in.controls.theta1c_rad) &&
          std::isfinite(in.controls.theta1s_rad) && std::isfinite(in.controls.tail_collective_rad) &&
-         in.env.wind_ned_mps.allFinite() && in.env.gust_ned_mps.allFinite() && !std::isnan(in.env.height_above_surface_m) &&
-         std::isfinite(in.env.altitude_m) && std::isfinite(in.env.delta_temperature_K) && in.external_force_body_N.allFinite() &&
+         in.env.wind_ned_mps.allFinite() && in.env.gust_ned_mps.allFinite() &&
+         !std::isnan(in.env.height_above_surface_m) && std::isfinite(in.env.altitude_m) &&
+         std::isfinite(in.env.delta_temperature_K) && in.external_force_body_N.allFinite() &&
          in.external_moment_body_Nm.allFinite();
 }
 
@@ -138,7 +139,8 @@ Model::Model(Params params)
   fus_inertia_kgm2_ = i_total - i_blades;
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(fus_inertia_kgm2_);
   if (es.eigenvalues().minCoeff() <= 0.0)
-    throw std::invalid_argument("fuselage.ixx_kgm2: the whole-aircraft inertia is smaller than that of the blade masses at the hub");
+    throw std::invalid_argument(
+        "fuselage.ixx_kgm2: the whole-aircraft inertia is smaller than that of the blade masses at the hub");
   Eigen::Matrix<double, 6, 6> a;
   a.setZero();
   a.topLeftCorner<3, 3>() = fus_mass_kg_ * Eigen::Matrix3d::Identity();
@@ -273,7 +275,8 @@ void Model::derivatives(const State& x, const Inputs& in, double rho, double /*s
   if (air != nullptr) air->sampled = true;  // held over the step's other evaluations
 }
 
-Model::Eval Model::kinematics(const State& x, const Inputs& in, double rho, bool captive, AirAtParts* air_at) const noexcept {
+Model::Eval Model::kinematics(const State& x, const Inputs& in, double rho, bool captive,
+                              AirAtParts* air_at) const noexcept {
   Eval ev;
   ev.rho = rho;
   ev.captive = captive;
@@ -330,7 +333,8 @@ Model::Accelerations Model::coupled_solve(const State& x, const Inputs& in, cons
   // In captive mode the engines deliver exactly what holds the rotor speed.
   const double q_eng_used = captive ? q_tr_ref - rl.m_hub.dot(up) : en.delivered_torque_Nm;
   const Vec3 m_hub_perp = rl.m_hub - rl.m_hub.dot(up) * up;
-  const Vec3 m_rotor_rc = m_hub_perp - q_eng_used * up - ev.rotor.w_h.cross(m.drivetrain_inertia_kgm2 * ev.rotor.big_omega * up);
+  const Vec3 m_rotor_rc =
+      m_hub_perp - q_eng_used * up - ev.rotor.w_h.cross(m.drivetrain_inertia_kgm2 * ev.rotor.big_omega * up);
   const Vec3 f_rotor = t_bh * rl.f_hub;
   const Vec3 m_rotor = sgn * (t_bh * m_rotor_rc);
   const Vec3& f_tr = trl.force_body_N;
@@ -418,7 +422,8 @@ void Model::body_derivatives(const State& x, const Eval& ev, const Accelerations
 }
 
 void Model::fill_outputs(const State& x, const Eval& ev, const RotorLoads& rl, const TailRotorLoads& tr,
-                         const AirframeLoads& af, const EngineOutput& en, const Accelerations& acc, Outputs& out) const noexcept {
+                         const AirframeLoads& af, const EngineOutput& en, const Accelerations& acc,
+                         Outputs& out) const noexcept {
   const int nb = p_.main_rotor.blade_count;
   const double big_omega = ev.rotor.big_omega;
   out.thrust_N = rl.thrust;
@@ -474,8 +479,10 @@ Status Model::step_captive(State& state, const Inputs& in, double dt, Outputs* o
   const Status st = integrate(state, in, dt, true, out);
   if (st == Status::ok) {
     // hold the engines at the torque the rotor and tail rotor take
-    const double q = std::max(out != nullptr ? out->main_rotor_torque_Nm + p_.tail_rotor.speed_ratio * out->tail_rotor_torque_Nm : 0.0, 0.0);
-    for (int k = 0; k < p_.engines.count; ++k) state.rotor.engine_torque_Nm[static_cast<std::size_t>(k)] = q / p_.engines.count;
+    const double q = std::max(
+        out != nullptr ? out->main_rotor_torque_Nm + p_.tail_rotor.speed_ratio * out->tail_rotor_torque_Nm : 0.0, 0.0);
+    for (int k = 0; k < p_.engines.count; ++k)
+      state.rotor.engine_torque_Nm[static_cast<std::size_t>(k)] = q / p_.engines.count;
     if (p_.engines.governor_ki_Nmprad > 0) state.rotor.governor_integral_rad = q / p_.engines.governor_ki_Nmprad;
   }
   return st;
@@ -540,7 +547,8 @@ Status Model::integrate(State& state, const Inputs& in, double dt, bool captive,
   return Status::ok;
 }
 
-State Model::initial_state(const Vec3& position_ned_m, const Vec3& velocity_ned_mps, double heading_rad) const noexcept {
+State Model::initial_state(const Vec3& position_ned_m, const Vec3& velocity_ned_mps,
+                           double heading_rad) const noexcept {
   State s;
   s.body.position_ned_m = position_ned_m;
   s.body.velocity_ned_mps = velocity_ned_mps;
@@ -561,7 +569,8 @@ State Model::initial_state(const Vec3& position_ned_m, const Vec3& velocity_ned_
   const double thrust = p_.fuselage.mass_kg * kG;
   const double power = thrust * std::sqrt(thrust / (2.0 * rho * kPi * m.radius_m * m.radius_m)) / 0.7;
   const double torque = power / m.omega_nominal_radps;
-  for (int k = 0; k < p_.engines.count; ++k) s.rotor.engine_torque_Nm[static_cast<std::size_t>(k)] = torque / p_.engines.count;
+  for (int k = 0; k < p_.engines.count; ++k)
+    s.rotor.engine_torque_Nm[static_cast<std::size_t>(k)] = torque / p_.engines.count;
   if (p_.engines.governor_ki_Nmprad > 0) s.rotor.governor_integral_rad = torque / p_.engines.governor_ki_Nmprad;
   return s;
 }

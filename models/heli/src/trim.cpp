@@ -20,12 +20,12 @@ constexpr double kPi = std::numbers::pi;
 // error), chosen for medium helicopters (AW101, UH-60A); the captive phase
 // brings them close enough to trim that they only remove small errors.
 struct Gains {
-  double k_theta = 0.6, ki_theta = 0.3, k_q = 0.25;       // pitch attitude -> theta1s
-  double k_phi = 0.4, ki_phi = 0.2, k_p = 0.08;           // roll attitude -> theta1c
-  double k_r = 0.8, ki_r = 0.8, k_psi = 0.5;              // yaw rate -> tail collective; heading -> yaw rate
-  double k_w = 0.015, ki_w = 0.008, k_h = 0.15;           // climb rate -> collective; altitude -> climb rate
-  double k_u = 0.015, ki_u = 0.0015;                      // speed -> pitch attitude (rad per m/s)
-  double k_v = 0.015, ki_v = 0.0015;                      // lateral speed -> roll attitude
+  double k_theta = 0.6, ki_theta = 0.3, k_q = 0.25;  // pitch attitude -> theta1s
+  double k_phi = 0.4, ki_phi = 0.2, k_p = 0.08;      // roll attitude -> theta1c
+  double k_r = 0.8, ki_r = 0.8, k_psi = 0.5;         // yaw rate -> tail collective; heading -> yaw rate
+  double k_w = 0.015, ki_w = 0.008, k_h = 0.15;      // climb rate -> collective; altitude -> climb rate
+  double k_u = 0.015, ki_u = 0.0015;                 // speed -> pitch attitude (rad per m/s)
+  double k_v = 0.015, ki_v = 0.0015;                 // lateral speed -> roll attitude
 };
 
 void add_scaled(Outputs& acc, const Outputs& o, double w) {
@@ -83,7 +83,8 @@ BladeAngles trim_guess(const Model& model, const TrimTarget& t) {
   for (int i = 0; i < 50; ++i) lam = mu * std::tan(alpha_d) + ct / (2.0 * std::sqrt(mu * mu + lam * lam));
   const double a = 6.3;
   // Johnson / Padfield: C_T/sigma = a/2 [theta0 (1/3 + mu^2/2) + tw/4 (1 + mu^2) - lambda/2] with theta0 at the root.
-  const double th_root = (2.0 * ct / (sigma * a) * 1.03 + lam / 2.0 - m.twist_rad / 4.0 * (1.0 + mu * mu)) / (1.0 / 3.0 + mu * mu / 2.0);
+  const double th_root =
+      (2.0 * ct / (sigma * a) * 1.03 + lam / 2.0 - m.twist_rad / 4.0 * (1.0 + mu * mu)) / (1.0 / 3.0 + mu * mu / 2.0);
   BladeAngles b;
   b.theta0_rad = th_root + 0.75 * m.twist_rad;
   // Longitudinal cyclic to tilt the disc forward by the drag angle plus the
@@ -152,7 +153,9 @@ bool captive_trim(const Model& model, const TrimTarget& target, double dt, int s
         al_sum.x(), al_sum.y(), al_sum.z();
     return r;
   };
-  const auto norm = [](const Vec6& r) { return std::max(r.head<3>().cwiseAbs().maxCoeff() / 0.002, r.tail<3>().cwiseAbs().maxCoeff() / 0.004); };
+  const auto norm = [](const Vec6& r) {
+    return std::max(r.head<3>().cwiseAbs().maxCoeff() / 0.002, r.tail<3>().cwiseAbs().maxCoeff() / 0.004);
+  };
   bool ok = true;
   Vec6 r = residual(xv, s, 4, 2, ok);
   Mat6 jac;
@@ -203,7 +206,8 @@ TrimResult trim(const Model& model, const TrimTarget& target, const TrimOptions&
   const Params& p = model.params();
   const double sgn = p.main_rotor.rotation;
   const double dt = opt.dt_s > 0 ? opt.dt_s : model.nominal_dt_s();
-  const int steps_per_rev = std::max(8, static_cast<int>(std::lround(2.0 * kPi / (p.main_rotor.omega_nominal_radps * dt))));
+  const int steps_per_rev =
+      std::max(8, static_cast<int>(std::lround(2.0 * kPi / (p.main_rotor.omega_nominal_radps * dt))));
   const Gains g;
 
   TrimResult res;
@@ -307,13 +311,15 @@ TrimResult trim(const Model& model, const TrimTarget& target, const TrimOptions&
       ctl.theta1c_rad = guess.theta1c_rad - sgn * (g.k_phi * e_ph + g.ki_phi * i_phi - g.k_p * w.x());
       ctl.tail_collective_rad = guess.tail_collective_rad - sgn * (g.k_r * e_r + g.ki_r * i_r);
       ctl.theta0_rad = guess.theta0_rad + g.k_w * e_w + g.ki_w * i_w;
-      ctl.theta0_rad = std::clamp(ctl.theta0_rad, p.rigging.collective_low_rad - 0.1, p.rigging.collective_high_rad + 0.1);
+      ctl.theta0_rad =
+          std::clamp(ctl.theta0_rad, p.rigging.collective_low_rad - 0.1, p.rigging.collective_high_rad + 0.1);
       in.controls = ctl;
     } else {
       in.controls = frozen_ctl;
     }
     in.env.altitude_m = alt;
-    in.env.height_above_surface_m = target.height_above_surface_m >= 1e8 ? 1e9 : target.height_above_surface_m + (alt - target.altitude_m);
+    in.env.height_above_surface_m =
+        target.height_above_surface_m >= 1e8 ? 1e9 : target.height_above_surface_m + (alt - target.altitude_m);
     const Status st = model.step(s, in, dt, &o);
     ++res.steps;
     if (st != Status::ok) {

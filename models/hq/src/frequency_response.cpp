@@ -31,7 +31,8 @@ Spectra welch(std::span<const double> x, std::span<const double> y, double dt, d
               double overlap) {
   Spectra s;
   const std::size_t n = h.size();
-  const std::size_t hop = std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(static_cast<double>(n) * (1.0 - overlap))));
+  const std::size_t hop =
+      std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(static_cast<double>(n) * (1.0 - overlap))));
   // The rotation per sample.
   const cd step = std::polar(1.0, -w * dt);
   for (std::size_t start = 0; start + n <= x.size(); start += hop) {

@@ -180,7 +180,8 @@ ForceFeel::ForceFeel(const LoadingParams& p) noexcept
     : axes_{ForceFeelAxis(p.axes[0]), ForceFeelAxis(p.axes[1]), ForceFeelAxis(p.axes[2]), ForceFeelAxis(p.axes[3])} {
   for (std::size_t i = 0; i < kAxisCount; ++i) {
     // Start at 0 if that is clear of the soft stops, else at the nearest clear point.
-    const double mid = std::clamp(0.0, p.axes[i].min_m + p.axes[i].soft_stop_margin_m, p.axes[i].max_m - p.axes[i].soft_stop_margin_m);
+    const double mid =
+        std::clamp(0.0, p.axes[i].min_m + p.axes[i].soft_stop_margin_m, p.axes[i].max_m - p.axes[i].soft_stop_margin_m);
     axes_[i].reset(mid, mid);
   }
 }

@@ -23,7 +23,8 @@ Selection ControlSelector::step(double t_s, const Stick& autopilot_stick, const 
     } else if (!p_.autopilot) {
       for (std::size_t a = 0; a < kAxes; ++a) {
         const AxisState st = in.axes[a].state;
-        if (st == AxisState::kValid || st == AxisState::kStale || st == AxisState::kFailed) flown_[a] = in.axes[a].value;
+        if (st == AxisState::kValid || st == AxisState::kStale || st == AxisState::kFailed)
+          flown_[a] = in.axes[a].value;
       }
       out.stick = flown_;
       out.from_inceptors = true;

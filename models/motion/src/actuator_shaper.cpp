@@ -30,10 +30,10 @@ double ActuatorShaper1::step(double target, const AxisLimits& lim, double dt_s) 
 
   // Hard window, shrunk by a relative hair so round-off cannot leave it.
   const double shrink = 1.0 - 1e-9;
-  const double v_hi = std::min({v_ + lim.a_max * dt_s * shrink, lim.v_max * shrink,
-                                stopping_speed(lim.hi - x_, lim.a_max, dt_s) * shrink});
-  const double v_lo = std::max({v_ - lim.a_max * dt_s * shrink, -lim.v_max * shrink,
-                                -stopping_speed(x_ - lim.lo, lim.a_max, dt_s) * shrink});
+  const double v_hi = std::min(
+      {v_ + lim.a_max * dt_s * shrink, lim.v_max * shrink, stopping_speed(lim.hi - x_, lim.a_max, dt_s) * shrink});
+  const double v_lo = std::max(
+      {v_ - lim.a_max * dt_s * shrink, -lim.v_max * shrink, -stopping_speed(x_ - lim.lo, lim.a_max, dt_s) * shrink});
   double v = v_des;
   if (v_lo <= v_hi) {
     v = std::clamp(v_des, v_lo, v_hi);

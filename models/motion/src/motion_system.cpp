@@ -61,9 +61,7 @@ const MotionOutput& MotionSystem::step(const MotionInput& in, double dt_s) noexc
   switch (s) {
     case SafetyState::kOff:
     case SafetyState::kStandby:
-    case SafetyState::kFault:
-      target = park_;
-      break;
+    case SafetyState::kFault: target = park_; break;
     case SafetyState::kEngaging: {
       const double k = safety_.profile();
       for (std::size_t i = 0; i < 6; ++i) target[i] = profile_from_[i] + k * (neutral_[i] - profile_from_[i]);

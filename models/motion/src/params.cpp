@@ -22,7 +22,8 @@ StewartGeometry semi_regular_hexagon(const HexagonSpec& s) {
       const double ab = cb + sign * 0.5 * s.base_pair_angle_rad;
       // Leg 2k+j pairs base joint (k, j) with the platform joint of the
       // adjacent pair nearest to it.
-      const double ap = j == 0 ? cp - 2.0 * pi / 3.0 + 0.5 * s.platform_pair_angle_rad : cp - 0.5 * s.platform_pair_angle_rad;
+      const double ap =
+          j == 0 ? cp - 2.0 * pi / 3.0 + 0.5 * s.platform_pair_angle_rad : cp - 0.5 * s.platform_pair_angle_rad;
       const std::size_t i = static_cast<std::size_t>(2 * k + j);
       g.base_joint_m[i] = Vec3(s.base_radius_m * std::cos(ab), s.base_radius_m * std::sin(ab), 0.0);
       g.platform_joint_m[i] = Vec3(s.platform_radius_m * std::cos(ap), s.platform_radius_m * std::sin(ap), 0.0);

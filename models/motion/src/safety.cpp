@@ -98,9 +98,12 @@ SafetyState SafetyMachine::step(const SafetyInputs& in, double dt_s) noexcept {
       if (fault) reason_ = ParkReason::kFault;  // keep parking; the fault latches at park
       if (c.quit && reason_ != ParkReason::kFault) reason_ = ParkReason::kQuit;
       if (t_state_ >= p_.park_time_s && in.at_target) {
-        if (reason_ == ParkReason::kFault) enter(SafetyState::kFault);
-        else if (reason_ == ParkReason::kQuit) enter(SafetyState::kOff);
-        else enter(SafetyState::kStandby);
+        if (reason_ == ParkReason::kFault)
+          enter(SafetyState::kFault);
+        else if (reason_ == ParkReason::kQuit)
+          enter(SafetyState::kOff);
+        else
+          enter(SafetyState::kStandby);
       }
       break;
     case SafetyState::kFault:

@@ -54,7 +54,8 @@ void ClassicalWashout::channel_inputs(const HeadCue& cue, Vec3& u_trans, Vec3& u
   Vec3 w;
   for (std::size_t i = 0; i < 3; ++i) {
     const RotationalChannel& r = p_.rotation[i];
-    w[static_cast<Eigen::Index>(i)] = soft_limit(r.scale * cue.omega_body_radps[static_cast<Eigen::Index>(i)], r.limit_radps);
+    w[static_cast<Eigen::Index>(i)] =
+        soft_limit(r.scale * cue.omega_body_radps[static_cast<Eigen::Index>(i)], r.limit_radps);
   }
   const double phi = out_.pose.roll_rad, theta = out_.pose.pitch_rad;
   const double sp = std::sin(phi), cp = std::cos(phi), ct = std::max(std::cos(theta), 1e-3), tt = std::sin(theta) / ct;
@@ -118,13 +119,14 @@ const WashoutOutput& ClassicalWashout::step(const HeadCue& cue, double dt_s) noe
   out_.pose.yaw_rad = soft_limit(yaw_hp, L[5]);
 
   const double r = out_.pose.roll_rad, th = out_.pose.pitch_rad;
-  out_.platform_specific_force_mps2 = out_.accel_cue_mps2 + Vec3(g * std::sin(th), -g * std::sin(r) * std::cos(th),
-                                                                 -g * std::cos(r) * std::cos(th));
+  out_.platform_specific_force_mps2 =
+      out_.accel_cue_mps2 + Vec3(g * std::sin(th), -g * std::sin(r) * std::cos(th), -g * std::cos(r) * std::cos(th));
   return out_;
 }
 
 std::complex<double> ClassicalWashout::translation_position_response(int axis, double omega_radps) const noexcept {
-  return p_.translation[static_cast<std::size_t>(axis)].scale * pos_[static_cast<std::size_t>(axis)].response(omega_radps);
+  return p_.translation[static_cast<std::size_t>(axis)].scale *
+         pos_[static_cast<std::size_t>(axis)].response(omega_radps);
 }
 std::complex<double> ClassicalWashout::rotation_angle_response(int axis, double omega_radps) const noexcept {
   return p_.rotation[static_cast<std::size_t>(axis)].scale * ang_[static_cast<std::size_t>(axis)].response(omega_radps);

@@ -16,10 +16,10 @@ double wrap_pi(double a) noexcept {
 }
 
 struct Target {
-  double x, y, h;        // position (guidance frame) and wheel height over deck
-  double vx_ff, vy_ff;   // feed-forward velocity of the target
-  double climb_ff;       // feed-forward climb rate
-  double v_max;          // horizontal speed limit towards the target
+  double x, y, h;       // position (guidance frame) and wheel height over deck
+  double vx_ff, vy_ff;  // feed-forward velocity of the target
+  double climb_ff;      // feed-forward climb rate
+  double v_max;         // horizontal speed limit towards the target
 };
 
 void enter(State& st, Phase ph) noexcept {
@@ -103,8 +103,13 @@ Command step(const Params& p, const Trim& trim, State& st, const Situation& s, d
         st.target_y_m += dy / d * stepd;
       }
       st.target_h_m += clamp(p.over_spot_height_m - st.target_h_m, -0.5 * dt, 0.5 * dt);
-      t = {st.target_x_m, st.target_y_m, st.target_h_m, d > 1e-9 ? dx / d * stepd / dt : 0.0,
-           d > 1e-9 ? dy / d * stepd / dt : 0.0, 0.0, 2.0};
+      t = {st.target_x_m,
+           st.target_y_m,
+           st.target_h_m,
+           d > 1e-9 ? dx / d * stepd / dt : 0.0,
+           d > 1e-9 ? dy / d * stepd / dt : 0.0,
+           0.0,
+           2.0};
       if (d < 1e-6) enter(st, Phase::kHoverOverSpot);
       break;
     }
@@ -138,11 +143,8 @@ Command step(const Params& p, const Trim& trim, State& st, const Situation& s, d
       t = {0.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.5};
       if (st.phase == Phase::kTouchdown && s.wheels_in_contact >= s.wheels_total) enter(st, Phase::kOnDeck);
       break;
-    case Phase::kWaveOff:
-      t = {hx, hy - 20.0, 30.0, 0.0, 0.0, 0.0, 10.0};
-      break;
-    case Phase::kCount:
-      break;
+    case Phase::kWaveOff: t = {hx, hy - 20.0, 30.0, 0.0, 0.0, 0.0, 10.0}; break;
+    case Phase::kCount: break;
   }
   cmd.phase = st.phase;
   cmd.target_position_m = {t.x, t.y, -t.h};
@@ -177,7 +179,8 @@ Command step(const Params& p, const Trim& trim, State& st, const Situation& s, d
   const double dpsi = wrap_pi(s.heading_rad - s.ship_heading_rad);
   const double abx = std::cos(dpsi) * ax + std::sin(dpsi) * ay;
   const double aby = -std::sin(dpsi) * ax + std::cos(dpsi) * ay;
-  double theta_cmd = clamp(trim.pitch_rad - abx / kG, trim.pitch_rad - p.max_pitch_rad, trim.pitch_rad + p.max_pitch_rad);
+  double theta_cmd =
+      clamp(trim.pitch_rad - abx / kG, trim.pitch_rad - p.max_pitch_rad, trim.pitch_rad + p.max_pitch_rad);
   double phi_cmd = clamp(trim.roll_rad + aby / kG, trim.roll_rad - p.max_bank_rad, trim.roll_rad + p.max_bank_rad);
   if (on_deck) {
     theta_cmd = s.pitch_rad;  // let the aircraft sit on its wheels

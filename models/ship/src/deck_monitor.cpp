@@ -10,9 +10,11 @@ common::Validation MonitorParams::validate() const {
   using common::ParamError;
   if (!(roll_limit_deg > 0.0 && roll_limit_deg < 45.0)) return ParamError{"roll_limit_deg", "must be in (0, 45)"};
   if (!(pitch_limit_deg > 0.0 && pitch_limit_deg < 45.0)) return ParamError{"pitch_limit_deg", "must be in (0, 45)"};
-  if (!(heave_rate_limit_mps > 0.0 && heave_rate_limit_mps < 20.0)) return ParamError{"heave_rate_limit_mps", "must be in (0, 20)"};
+  if (!(heave_rate_limit_mps > 0.0 && heave_rate_limit_mps < 20.0))
+    return ParamError{"heave_rate_limit_mps", "must be in (0, 20)"};
   if (!(min_quiescent_s > 0.0)) return ParamError{"min_quiescent_s", "must be > 0"};
-  if (!(roll_period_s > 0.0 && pitch_period_s > 0.0 && heave_period_s > 0.0)) return ParamError{"", "periods must be > 0"};
+  if (!(roll_period_s > 0.0 && pitch_period_s > 0.0 && heave_period_s > 0.0))
+    return ParamError{"", "periods must be > 0"};
   if (!(green_index > 0.0 && green_index <= 1.0)) return ParamError{"green_energy_index", "must be in (0, 1]"};
   return {};
 }

@@ -58,13 +58,11 @@ Complex closed_form_rao(const HullParticulars& h, int dof, double omega, double 
       // Horizontal particle displacement along the waves is -i a (in phase
       // quadrature with the elevation), projected on x and averaged over the hull.
       return -kI * std::cos(beta) * depth_mean(k, T) * sinc(0.5 * kx * L) * sinc(0.5 * ky * h.beam_m);
-    case kSway:
-      return -kI * std::sin(beta) * depth_mean(k, T) * sinc(0.5 * kx * L) * sinc(0.5 * ky * h.beam_m);
+    case kSway: return -kI * std::sin(beta) * depth_mean(k, T) * sinc(0.5 * kx * L) * sinc(0.5 * ky * h.beam_m);
     case kYaw:
       // Best-fit slope along the hull of the lateral particle displacement.
       return Complex{-std::sin(beta) * depth_mean(k, T) * slope_factor(kx, L) * sinc(0.5 * ky * h.beam_m), 0.0};
-    default:
-      return {};
+    default: return {};
   }
 }
 
@@ -104,7 +102,9 @@ Complex RaoTable::at(int dof, double omega, double heading) const noexcept {
   std::size_t iw = 0;
   double fw = 0.0;
   if (omega > omega_radps.front()) {
-    iw = static_cast<std::size_t>(std::upper_bound(omega_radps.begin(), omega_radps.end(), omega) - omega_radps.begin()) - 1;
+    iw = static_cast<std::size_t>(std::upper_bound(omega_radps.begin(), omega_radps.end(), omega) -
+                                  omega_radps.begin()) -
+         1;
     if (iw >= nw - 1) {
       iw = nw - 2;
       fw = 1.0;
@@ -129,7 +129,9 @@ Complex RaoTable::at(int dof, double omega, double heading) const noexcept {
         fh = span > 0.0 ? d / span : 0.0;
       }
     } else {
-      ih0 = static_cast<std::size_t>(std::upper_bound(heading_deg.begin(), heading_deg.end(), b) - heading_deg.begin()) - 1;
+      ih0 =
+          static_cast<std::size_t>(std::upper_bound(heading_deg.begin(), heading_deg.end(), b) - heading_deg.begin()) -
+          1;
       ih1 = ih0 + 1;
       fh = (b - heading_deg[ih0]) / (heading_deg[ih1] - heading_deg[ih0]);
     }
@@ -146,12 +148,16 @@ common::Validation RaoTable::validate() const {
   if (omega_radps.empty()) return ParamError{"omega_radps", "no frequencies"};
   if (heading_deg.empty()) return ParamError{"heading_deg", "no headings"};
   for (std::size_t i = 0; i < omega_radps.size(); ++i) {
-    if (!(omega_radps[i] > 0.0) || !std::isfinite(omega_radps[i])) return ParamError{"omega_radps", "frequency " + std::to_string(omega_radps[i]) + " must be > 0"};
-    if (i > 0 && !(omega_radps[i] > omega_radps[i - 1])) return ParamError{"omega_radps", "frequencies must be strictly ascending"};
+    if (!(omega_radps[i] > 0.0) || !std::isfinite(omega_radps[i]))
+      return ParamError{"omega_radps", "frequency " + std::to_string(omega_radps[i]) + " must be > 0"};
+    if (i > 0 && !(omega_radps[i] > omega_radps[i - 1]))
+      return ParamError{"omega_radps", "frequencies must be strictly ascending"};
   }
   for (std::size_t i = 0; i < heading_deg.size(); ++i) {
-    if (!(heading_deg[i] >= 0.0 && heading_deg[i] < 360.0)) return ParamError{"heading_deg", "heading " + std::to_string(heading_deg[i]) + " must be in [0, 360)"};
-    if (i > 0 && !(heading_deg[i] > heading_deg[i - 1])) return ParamError{"heading_deg", "headings must be strictly ascending"};
+    if (!(heading_deg[i] >= 0.0 && heading_deg[i] < 360.0))
+      return ParamError{"heading_deg", "heading " + std::to_string(heading_deg[i]) + " must be in [0, 360)"};
+    if (i > 0 && !(heading_deg[i] > heading_deg[i - 1]))
+      return ParamError{"heading_deg", "headings must be strictly ascending"};
   }
   for (int d = 0; d < kDofs; ++d) {
     const auto& v = value[static_cast<std::size_t>(d)];

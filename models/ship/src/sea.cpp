@@ -11,9 +11,9 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 
 constexpr SeaStateRow kBales[] = {
-    {2, 0.10, 0.50, 0.30, 3.3, 12.8, 7.5},  {3, 0.50, 1.25, 0.88, 5.0, 14.8, 7.5},
-    {4, 1.25, 2.50, 1.88, 6.1, 15.2, 8.8},  {5, 2.50, 4.00, 3.25, 8.3, 15.5, 9.7},
-    {6, 4.00, 6.00, 5.00, 9.8, 16.2, 12.4}, {7, 6.00, 9.00, 7.50, 11.8, 18.5, 15.0},
+    {2, 0.10, 0.50, 0.30, 3.3, 12.8, 7.5},     {3, 0.50, 1.25, 0.88, 5.0, 14.8, 7.5},
+    {4, 1.25, 2.50, 1.88, 6.1, 15.2, 8.8},     {5, 2.50, 4.00, 3.25, 8.3, 15.5, 9.7},
+    {6, 4.00, 6.00, 5.00, 9.8, 16.2, 12.4},    {7, 6.00, 9.00, 7.50, 11.8, 18.5, 15.0},
     {8, 9.00, 14.00, 11.50, 14.2, 18.6, 16.4},
 };
 
@@ -66,8 +66,8 @@ double jonswap_normalisation(double gamma) noexcept {
   // x = 30 holds 5/16*16/4 * 30^-4 ~ 1e-6 of m0, added in closed form.
   thread_local double cached_gamma = -1.0, cached_c = 1.0;
   if (gamma == cached_gamma) return cached_c;
-  const double core = simpson([&](double x) { return pm_density(4.0, 1.0, x) * peak_factor(gamma, 1.0, x); }, 0.3,
-                              30.0, 60000);
+  const double core =
+      simpson([&](double x) { return pm_density(4.0, 1.0, x) * peak_factor(gamma, 1.0, x); }, 0.3, 30.0, 60000);
   const double tail = 5.0 / 16.0 * 16.0 / 4.0 / std::pow(30.0, 4.0);  // integral of 5 x^-5 above 30 (exp -> 1)
   cached_gamma = gamma;
   cached_c = 1.0 / (core + tail);
@@ -111,7 +111,8 @@ common::Validation SeaParams::validate() const {
   if (!(spreading_s >= 0.0 && spreading_s <= 100.0)) return ParamError{"spreading_s", "must be in [0, 100]"};
   if (n_frequencies < 1 || n_frequencies > 10000) return ParamError{"n_frequencies", "must be in [1, 10000]"};
   if (n_directions < 1 || n_directions > 1000) return ParamError{"n_directions", "must be in [1, 1000]"};
-  if (!(omega_min_over_peak > 0.0 && omega_min_over_peak < omega_max_over_peak)) return ParamError{"", "frequency band is empty"};
+  if (!(omega_min_over_peak > 0.0 && omega_min_over_peak < omega_max_over_peak))
+    return ParamError{"", "frequency band is empty"};
   if (!std::isfinite(toward_deg)) return ParamError{"toward_deg", "must be finite"};
   return {};
 }
@@ -128,12 +129,13 @@ Sea::Sea(const SeaParams& p) : params_(p) {
   const double dth = kPi / nd;
   const std::size_t n = static_cast<std::size_t>(nf) * static_cast<std::size_t>(nd);
   for (auto* v : {&omega_, &k_, &amp_, &eps_, &mu_, &cmu_, &smu_}) v->reserve(n);
-  std::vector<double> w(static_cast<std::size_t>(nd)), mu(static_cast<std::size_t>(nd)), dw_w(static_cast<std::size_t>(nd)),
-      ph(static_cast<std::size_t>(nd));
+  std::vector<double> w(static_cast<std::size_t>(nd)), mu(static_cast<std::size_t>(nd)),
+      dw_w(static_cast<std::size_t>(nd)), ph(static_cast<std::size_t>(nd));
   detail::SplitMix64 rng(p.seed);
   for (int i = 0; i < nf; ++i) {
     const double a = lo + dw * i;
-    const double e = simpson([&](double x) { return density_with(p.spectrum, p.hs_m, wp, p.gamma, c, x); }, a, a + dw, 8);
+    const double e =
+        simpson([&](double x) { return density_with(p.spectrum, p.hs_m, wp, p.gamma, c, x); }, a, a + dw, 8);
     // Stratified directions: one random direction inside each direction bin,
     // weighted by the spreading there and normalised per frequency so the
     // row carries exactly the bin's energy. Unlike bin centres this has no
@@ -206,13 +208,13 @@ Sea::Kinematics Sea::kinematics(const frames::Vec3& p, double t) const noexcept 
     out.elevation_m += amp_[i] * c;
     out.elevation_rate_mps -= aw * s;
     const double decay = std::exp(-k_[i] * depth);
-    const double u = aw * decay * c;                 // along mu
+    const double u = aw * decay * c;  // along mu
     const double du = -aw * omega_[i] * decay * s;
     uh_n += u * cmu_[i];
     uh_e += u * smu_[i];
     ah_n += du * cmu_[i];
     ah_e += du * smu_[i];
-    wd += aw * decay * s;                            // down = -w_up, w_up = -a w e sin
+    wd += aw * decay * s;  // down = -w_up, w_up = -a w e sin
     ad += aw * omega_[i] * decay * c;
   }
   out.velocity_ned_mps = frames::Vec3(uh_n, uh_e, wd);
@@ -237,8 +239,8 @@ FixedPointRecorder::FixedPointRecorder(const Sea& sea, double x, double y, doubl
 void FixedPointRecorder::anchor() noexcept {
   const double t = t0_ + dt_ * static_cast<double>(n_);
   for (std::size_t i = 0; i < re_.size(); ++i) {
-    const double th = sea_->omega(i) * t - sea_->wavenumber(i) * (x_ * sea_->cos_mu(i) + y_ * sea_->sin_mu(i)) +
-                      sea_->phase(i);
+    const double th =
+        sea_->omega(i) * t - sea_->wavenumber(i) * (x_ * sea_->cos_mu(i) + y_ * sea_->sin_mu(i)) + sea_->phase(i);
     re_[i] = sea_->amplitude(i) * std::cos(th);
     im_[i] = sea_->amplitude(i) * std::sin(th);
   }

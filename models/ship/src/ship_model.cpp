@@ -34,12 +34,16 @@ common::Validation Params::validate() const {
   if (!positive(m.length_pp_m)) return ParamError{"hull.length_pp_m", "must be > 0"};
   if (!positive(m.beam_m)) return ParamError{"hull.beam_m", "must be > 0"};
   if (!positive(m.draught_m)) return ParamError{"hull.draught_m", "must be > 0"};
-  if (!(m.block_coefficient > 0.2 && m.block_coefficient <= 1.0)) return ParamError{"hull.block_coefficient", "must be in (0.2, 1]"};
+  if (!(m.block_coefficient > 0.2 && m.block_coefficient <= 1.0))
+    return ParamError{"hull.block_coefficient", "must be in (0.2, 1]"};
   if (!positive(hull.displacement_kg)) return ParamError{"hull.displacement_t", "must be > 0"};
-  if (!positive(hull.gm_transverse_m)) return ParamError{"hull.gm_transverse_m", "must be > 0 (an unstable ship cannot be simulated linearly)"};
-  if (!positive(hull.kxx_m) || !positive(hull.kyy_m) || !positive(hull.kzz_m)) return ParamError{"hull", "radii of gyration must be > 0"};
+  if (!positive(hull.gm_transverse_m))
+    return ParamError{"hull.gm_transverse_m", "must be > 0 (an unstable ship cannot be simulated linearly)"};
+  if (!positive(hull.kxx_m) || !positive(hull.kyy_m) || !positive(hull.kzz_m))
+    return ParamError{"hull", "radii of gyration must be > 0"};
   if (!nonneg(roll.added_inertia_fraction)) return ParamError{"roll.added_inertia_fraction", "must be >= 0"};
-  if (!(roll.damping_ratio >= 0.0 && roll.damping_ratio < 1.0)) return ParamError{"roll.damping_ratio", "must be in [0, 1)"};
+  if (!(roll.damping_ratio >= 0.0 && roll.damping_ratio < 1.0))
+    return ParamError{"roll.damping_ratio", "must be in [0, 1)"};
   for (double v : {man.surge_added_mass_fraction, man.sway_added_mass_fraction, man.yaw_added_inertia_fraction,
                    man.surge_damping_lin_Nspm, man.surge_damping_quad_Ns2pm2, man.sway_damping_lin_Nspm,
                    man.sway_damping_quad_Ns2pm2, man.yaw_damping_lin_Nmsprad, man.yaw_damping_quad_Nms2prad2,
@@ -47,14 +51,17 @@ common::Validation Params::validate() const {
     if (!nonneg(v)) return ParamError{"manoeuvring", "coefficients must be >= 0"};
   if (!(man.sway_damping_lin_Nspm > 0.0 && man.yaw_damping_lin_Nmsprad > 0.0 && man.surge_damping_lin_Nspm > 0.0))
     return ParamError{"manoeuvring", "linear damping must be > 0 (the ship must come to rest)"};
-  if (!positive(man.rudder_max_deg) || man.rudder_max_deg > 45.0) return ParamError{"rudder.max_deg", "must be in (0, 45]"};
+  if (!positive(man.rudder_max_deg) || man.rudder_max_deg > 45.0)
+    return ParamError{"rudder.max_deg", "must be in (0, 45]"};
   if (!positive(man.rudder_rate_degps)) return ParamError{"rudder.rate_degps", "must be > 0"};
   if (!positive(man.thrust_max_N)) return ParamError{"propulsion.thrust_max_N", "must be > 0"};
   if (!positive(man.thrust_rate_Nps)) return ParamError{"propulsion.thrust_rate_Nps", "must be > 0"};
   if (!positive(autopilot.design_speed_mps)) return ParamError{"autopilot.design_speed_kt", "must be > 0"};
   if (!(deck.x_aft_m < deck.x_fwd_m) || !positive(deck.half_width_m)) return ParamError{"deck", "rectangle is empty"};
-  if (!(waves.update_interval_s >= 1e-3 && waves.update_interval_s <= 1.0)) return ParamError{"waves.update_interval_s", "must be in [0.001, 1]"};
-  if (!(waves.coefficient_refresh_s >= waves.update_interval_s)) return ParamError{"waves.coefficient_refresh_s", "must be >= update_interval_s"};
+  if (!(waves.update_interval_s >= 1e-3 && waves.update_interval_s <= 1.0))
+    return ParamError{"waves.update_interval_s", "must be in [0.001, 1]"};
+  if (!(waves.coefficient_refresh_s >= waves.update_interval_s))
+    return ParamError{"waves.coefficient_refresh_s", "must be >= update_interval_s"};
   if (auto e = monitor.validate()) return e->within("monitor");
   if (auto e = rao.validate()) return e->within("rao");
   return {};
@@ -101,7 +108,8 @@ void SeaComponents::assign(const Sea& sea) {
 double SeaComponents::elevation_m(double x, double y, double t) const noexcept {
   double z = 0.0;
   const std::size_t n = omega.size();
-  for (std::size_t i = 0; i < n; ++i) z += amp[i] * std::cos(omega[i] * t - k[i] * (x * cos_mu[i] + y * sin_mu[i]) + eps[i]);
+  for (std::size_t i = 0; i < n; ++i)
+    z += amp[i] * std::cos(omega[i] * t - k[i] * (x * cos_mu[i] + y * sin_mu[i]) + eps[i]);
   return z;
 }
 
@@ -122,7 +130,8 @@ void ShipModel::reset(double north_m, double east_m, double heading_rad, double 
   s_.east_m = east_m;
   s_.heading_rad = frames::wrap_pi(heading_rad);
   s_.u_mps = speed_mps;
-  s_.thrust_N = p_.man.surge_damping_lin_Nspm * speed_mps + p_.man.surge_damping_quad_Ns2pm2 * speed_mps * std::abs(speed_mps);
+  s_.thrust_N =
+      p_.man.surge_damping_lin_Nspm * speed_mps + p_.man.surge_damping_quad_Ns2pm2 * speed_mps * std::abs(speed_mps);
   cmd_ = ShipCommand{speed_mps, s_.heading_rad};
   status_ = ShipStatus::kOk;
   bad_quantity_ = "";
@@ -299,7 +308,8 @@ void ShipModel::evaluate_sum(const SeaComponents& sea, double t, Node& out) noex
     std::size_t i = 0;
     for (; i + 1 < n; i += 2) {
       const double re0 = cr[i] * ct[i] - ci[i] * st[i], im0 = cr[i] * st[i] + ci[i] * ct[i];
-      const double re1 = cr[i + 1] * ct[i + 1] - ci[i + 1] * st[i + 1], im1 = cr[i + 1] * st[i + 1] + ci[i + 1] * ct[i + 1];
+      const double re1 = cr[i + 1] * ct[i + 1] - ci[i + 1] * st[i + 1],
+                   im1 = cr[i + 1] * st[i + 1] + ci[i + 1] * ct[i + 1];
       x0 += re0;
       x1 += re1;
       v0 -= td[i] * im0;
@@ -452,8 +462,8 @@ void ShipModel::low_frequency(double dt) noexcept {
   // value and rate.
   const double uc = cmd_.speed_mps;
   const double eu = uc - u;
-  double t_cmd = m.surge_damping_lin_Nspm * uc + m.surge_damping_quad_Ns2pm2 * uc * std::abs(uc) + ap.speed_kp_Nspm * eu +
-                 ap.speed_ki_Npm * s_.speed_integral_m;
+  double t_cmd = m.surge_damping_lin_Nspm * uc + m.surge_damping_quad_Ns2pm2 * uc * std::abs(uc) +
+                 ap.speed_kp_Nspm * eu + ap.speed_ki_Npm * s_.speed_integral_m;
   const bool thrust_sat = t_cmd >= m.thrust_max_N || t_cmd <= -m.thrust_astern_max_N;
   t_cmd = std::clamp(t_cmd, -m.thrust_astern_max_N, m.thrust_max_N);
   if (!thrust_sat || eu * s_.speed_integral_m < 0.0) s_.speed_integral_m += eu * dt;
@@ -463,11 +473,13 @@ void ShipModel::low_frequency(double dt) noexcept {
   // Manoeuvring equations (surge, sway, yaw), mass + added mass, linear +
   // quadratic damping, Coriolis/centripetal coupling of the added masses.
   s_.udot_mps2 = (s_.thrust_N - m.surge_damping_lin_Nspm * u - m.surge_damping_quad_Ns2pm2 * u * std::abs(u) +
-                  mass_sway_ * v * r) / mass_surge_;
-  s_.vdot_mps2 = (-m.sway_damping_lin_Nspm * v - m.sway_damping_quad_Ns2pm2 * v * std::abs(v) - mass_surge_ * u * r) /
-                 mass_sway_;
+                  mass_sway_ * v * r) /
+                 mass_surge_;
+  s_.vdot_mps2 =
+      (-m.sway_damping_lin_Nspm * v - m.sway_damping_quad_Ns2pm2 * v * std::abs(v) - mass_surge_ * u * r) / mass_sway_;
   s_.rdot_radps2 = (-m.yaw_damping_lin_Nmsprad * r - m.yaw_damping_quad_Nms2prad2 * r * std::abs(r) +
-                    m.rudder_yaw_moment_Nms2pm2prad * u * std::abs(u) * s_.rudder_rad) / inertia_yaw_;
+                    m.rudder_yaw_moment_Nms2pm2prad * u * std::abs(u) * s_.rudder_rad) /
+                   inertia_yaw_;
   // Semi-implicit Euler: velocities first, then positions with the new velocities.
   s_.u_mps += s_.udot_mps2 * dt;
   s_.v_mps += s_.vdot_mps2 * dt;
@@ -512,11 +524,18 @@ ShipStatus ShipModel::step(double dt) noexcept {
   }
   s_.wave_at_ship_m = x[7];
 
-  const struct { double v; const char* name; } checks[] = {
-      {s_.north_m, "ship.north_m"}, {s_.east_m, "ship.east_m"}, {s_.heading_rad, "ship.heading_rad"},
-      {s_.u_mps, "ship.u_mps"}, {s_.v_mps, "ship.v_mps"}, {s_.r_radps, "ship.r_radps"},
-      {s_.wf.sum(), "ship.wave_frequency_motion"}, {s_.wf_acc.sum(), "ship.wave_frequency_acceleration"},
-      {s_.roll_rad, "ship.roll_rad"}};
+  const struct {
+    double v;
+    const char* name;
+  } checks[] = {{s_.north_m, "ship.north_m"},
+                {s_.east_m, "ship.east_m"},
+                {s_.heading_rad, "ship.heading_rad"},
+                {s_.u_mps, "ship.u_mps"},
+                {s_.v_mps, "ship.v_mps"},
+                {s_.r_radps, "ship.r_radps"},
+                {s_.wf.sum(), "ship.wave_frequency_motion"},
+                {s_.wf_acc.sum(), "ship.wave_frequency_acceleration"},
+                {s_.roll_rad, "ship.roll_rad"}};
   for (const auto& c : checks) {
     if (!finite(c.v)) {
       status_ = ShipStatus::kNonFinite;

@@ -22,7 +22,9 @@ struct Sse2 {
 
 }  // namespace
 
-void atan2_sse2(const double* y, const double* x, double* out, std::size_t n) noexcept { atan2_loop<Sse2>(y, x, out, n); }
+void atan2_sse2(const double* y, const double* x, double* out, std::size_t n) noexcept {
+  atan2_loop<Sse2>(y, x, out, n);
+}
 void sincos_sse2(const double* x, double* s, double* c, std::size_t n) noexcept { sincos_loop<Sse2>(x, s, c, n); }
 
 }  // namespace hsim::vecmath::detail

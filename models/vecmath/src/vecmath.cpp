@@ -53,8 +53,10 @@ Kernels choose() noexcept {
     for (const Isa isa : kWidestFirst) {
       if (std::strcmp(want, to_string(isa)) == 0 && supported(isa)) return kernels_for(isa);
     }
-    std::fprintf(stderr, "hsim: HSIM_VECMATH_ISA=%s is not one of portable, sse2, avx, avx512 that this CPU runs; "
-                 "using the widest supported\n", want);
+    std::fprintf(stderr,
+                 "hsim: HSIM_VECMATH_ISA=%s is not one of portable, sse2, avx, avx512 that this CPU runs; "
+                 "using the widest supported\n",
+                 want);
   }
   for (const Isa isa : kWidestFirst) {
     if (supported(isa)) return kernels_for(isa);

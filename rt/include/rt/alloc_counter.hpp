@@ -9,14 +9,17 @@ namespace hsim::rt::alloc_counter {
 
 void arm() noexcept;
 void disarm() noexcept;
-std::uint64_t allocations() noexcept;   // operator new calls while armed
-std::uint64_t deallocations() noexcept; // operator delete calls while armed
+std::uint64_t allocations() noexcept;    // operator new calls while armed
+std::uint64_t deallocations() noexcept;  // operator delete calls while armed
 void reset() noexcept;
 
 // RAII helper.
 class Scope {
  public:
-  Scope() noexcept { reset(); arm(); }
+  Scope() noexcept {
+    reset();
+    arm();
+  }
   ~Scope() { disarm(); }
   Scope(const Scope&) = delete;
   Scope& operator=(const Scope&) = delete;

@@ -23,12 +23,12 @@ enum class ClockKind : std::uint8_t { kReal, kVirtual };
 
 struct TickContext {
   ClockKind clock = ClockKind::kVirtual;  // which clock runs this release (real: timestamps mean wall time)
-  std::uint64_t tick = 0;        // base tick index of this release (offset + k * divisor)
-  std::uint64_t release = 0;     // this task's release index k
-  Nanos release_time_ns = 0;     // intended release instant (CLOCK_MONOTONIC; virtual: tick * dt)
-  Nanos wake_time_ns = 0;        // when the job actually started
-  double dt_s = 0.0;             // base tick in seconds
-  double period_s = 0.0;         // this task's period in seconds
+  std::uint64_t tick = 0;                 // base tick index of this release (offset + k * divisor)
+  std::uint64_t release = 0;              // this task's release index k
+  Nanos release_time_ns = 0;              // intended release instant (CLOCK_MONOTONIC; virtual: tick * dt)
+  Nanos wake_time_ns = 0;                 // when the job actually started
+  double dt_s = 0.0;                      // base tick in seconds
+  double period_s = 0.0;                  // this task's period in seconds
 };
 
 class Task {
@@ -57,7 +57,7 @@ struct ExecutiveOptions {
   JobTiming job_timing = JobTiming::kThreadCpu;
   ClockKind clock = ClockKind::kReal;
   RtPolicy rt_policy = RtPolicy::kTry;
-  int cpu = -1;                     // CPU for all RT tasks; -1 = last online CPU
+  int cpu = -1;                             // CPU for all RT tasks; -1 = last online CPU
   std::size_t stack_bytes = 1024 * 1024;    // glibc puts static TLS in the thread stack too
   std::size_t prefault_bytes = 128 * 1024;  // stack made resident before the first release
   bool refuse_unschedulable = true;

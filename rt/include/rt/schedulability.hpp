@@ -18,7 +18,7 @@ struct AnalysisTask {
   std::int64_t period_ns = 0;
   std::int64_t deadline_ns = 0;  // == period for implicit deadlines
   std::int64_t wcet_ns = 0;
-  int priority = 0;              // larger = higher
+  int priority = 0;  // larger = higher
 };
 
 struct TaskVerdict {
@@ -33,7 +33,7 @@ struct SchedulabilityReport {
   double utilisation = 0.0;
   double liu_layland_bound = 0.0;
   bool passes_liu_layland = false;
-  bool schedulable = false;  // exact (response-time analysis)
+  bool schedulable = false;        // exact (response-time analysis)
   std::vector<TaskVerdict> tasks;  // in input order
 
   // Multi-line human explanation naming each task's utilisation and

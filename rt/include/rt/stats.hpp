@@ -33,20 +33,20 @@ struct MinMaxSum {
 };
 
 enum class MissCause : std::uint8_t {
-  kLateWakeup,   // the release itself woke up late (scheduler/kernel latency)
-  kLongStep,     // the job used more CPU than its deadline allows
-  kPreempted,    // wall time far above CPU time: another thread or the host ran
-  kBacklog,      // started late because this task's previous job was still running into its release
+  kLateWakeup,  // the release itself woke up late (scheduler/kernel latency)
+  kLongStep,    // the job used more CPU than its deadline allows
+  kPreempted,   // wall time far above CPU time: another thread or the host ran
+  kBacklog,     // started late because this task's previous job was still running into its release
   kCount
 };
 
 // One deadline miss, as the job that missed saw it: which release, and the
 // three parts of its response time.
 struct MissRecord {
-  std::uint64_t tick = 0;       // base tick of the release
-  Nanos wakeup_late_ns = 0;     // release to wake-up
-  Nanos cpu_ns = 0;             // the job's own time
-  Nanos preempted_ns = 0;       // the rest of the response time
+  std::uint64_t tick = 0;    // base tick of the release
+  Nanos wakeup_late_ns = 0;  // release to wake-up
+  Nanos cpu_ns = 0;          // the job's own time
+  Nanos preempted_ns = 0;    // the rest of the response time
   MissCause cause = MissCause::kCount;
 };
 inline constexpr std::size_t kMissLogSize = 64;  // the first misses of a run, kept in full

@@ -23,9 +23,9 @@ std::string_view to_string(OverrunPolicy p) noexcept;
 
 struct TaskSpec {
   std::string_view name;
-  std::uint32_t divisor = 1;   // period = divisor * base tick
-  std::uint32_t offset = 0;    // first release at tick `offset` (< divisor)
-  std::uint32_t budget_us = 0; // declared worst-case execution time
+  std::uint32_t divisor = 1;    // period = divisor * base tick
+  std::uint32_t offset = 0;     // first release at tick `offset` (< divisor)
+  std::uint32_t budget_us = 0;  // declared worst-case execution time
   OverrunPolicy policy = OverrunPolicy::kRunLate;
 };
 

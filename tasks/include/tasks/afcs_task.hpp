@@ -21,7 +21,7 @@ class AfcsTask final : public rt::Task, public Restartable {
     rt::Latest<AfcsOut>& afcs_pub;
   };
   AfcsTask(const afcs::Params& params, const afcs::ModeRequest& modes, const std::array<double, 4>& trim_stick,
-          Io io) noexcept;
+           Io io) noexcept;
 
   void step(const rt::TickContext& ctx) noexcept override;
   // The IOS's reset or reposition: the AFCS starts again from the new trim.

@@ -49,11 +49,12 @@ struct ChannelInfo {
   const char* consumers;
   const char* rate;
 };
-// clang-format off
 inline constexpr std::array kChannels = std::to_array<ChannelInfo>({
     {"pilot", "PilotOut", "autopilot", "dynamics (control selection)", "every 8 ticks (20.8 ms)"},
-    {"inceptors", "hal::InceptorSample", "the rig's I/O thread (app/inceptor_run)", "dynamics (control selection)", "as the devices report"},
-    {"loader_inceptor", "hal::InceptorSample", "loading", "dynamics (control selection)", "the loading task's (default every 2 ticks)"},
+    {"inceptors", "hal::InceptorSample", "the rig's I/O thread (app/inceptor_run)", "dynamics (control selection)",
+     "as the devices report"},
+    {"loader_inceptor", "hal::InceptorSample", "loading", "dynamics (control selection)",
+     "the loading task's (default every 2 ticks)"},
     {"selection", "SelectionOut", "dynamics (control selection)", "sas, loading", "every tick"},
     {"afcs", "AfcsOut", "sas", "dynamics (mix), loading", "every 2 ticks"},
     {"state", "SimState", "dynamics", "sas, autopilot, visual, motion, app", "every tick (2.6 ms)"},
@@ -61,11 +62,13 @@ inline constexpr std::array kChannels = std::to_array<ChannelInfo>({
     {"motion_report", "MotionReport", "motion", "app", "the motion task's"},
     {"loading_report", "LoadingReport", "loading", "app", "the loading task's"},
     {"visual_latency", "VisualLatencyReport", "visual", "app (the IOS's page)", "every frame"},
-    {"instructor.commands (ring)", "IosCommand", "the IOS's HTTP threads, one at a time (app/ios)", "dynamics, at the start of its step", "as the instructor acts"},
+    {"instructor.commands (ring)", "IosCommand", "the IOS's HTTP threads, one at a time (app/ios)",
+     "dynamics, at the start of its step", "as the instructor acts"},
     {"instructor.applied (ring)", "IosApplied", "dynamics", "app (events.jsonl, summary.json)", "per command"},
-    {"instructor.restart", "Restart", "the IOS (trimmed off the periodic path)", "dynamics, sas, autopilot at the restart's boundary", "per reset or reposition"},
-    {"SimClock plan", "freeze, run and restart boundaries", "dynamics", "dynamics, sas, autopilot (`FrozenGate`), motion, app", "per command"},
+    {"instructor.restart", "Restart", "the IOS (trimmed off the periodic path)",
+     "dynamics, sas, autopilot at the restart's boundary", "per reset or reposition"},
+    {"SimClock plan", "freeze, run and restart boundaries", "dynamics",
+     "dynamics, sas, autopilot (`FrozenGate`), motion, app", "per command"},
 });
-// clang-format on
 
 }  // namespace hsim::tasks

@@ -45,7 +45,8 @@ class DynamicsTask final : public rt::Task {
     rt::Latest<SimState>& state_pub;
     rt::Latest<MissionStatus>& mission_pub;
     HistoryRecorder& history_pub;
-    InstructorLink* instructor = nullptr;  // the IOS's commands (drained at the start of each step) and the clock; null: none
+    InstructorLink* instructor =
+        nullptr;  // the IOS's commands (drained at the start of each step) and the clock; null: none
   };
   // `setup` outlives the task. `loader_device`: the loader's device number in
   // the merged inceptor sample (a human source).
@@ -82,7 +83,7 @@ class DynamicsTask final : public rt::Task {
   std::uint8_t loader_device_;
   std::uint32_t human_sources_;
   Io io_;
-  std::uint32_t restarts_ = 0;  // restarts applied (SimClock::Phase::restarts)
+  std::uint32_t restarts_ = 0;               // restarts applied (SimClock::Phase::restarts)
   std::unique_ptr<hal::InputAgeMeter> age_;  // with inceptors only
   rt::Executive* executive_ = nullptr;
   std::atomic<std::int64_t> mono_at_t0_ns_{0};  // CLOCK_MONOTONIC at sim time 0 (real clock), 0 = unknown

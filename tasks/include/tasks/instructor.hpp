@@ -56,7 +56,7 @@ class Restartable {
 class SimClock {
  public:
   static constexpr std::uint64_t kPhase = kModelPhase;  // lcm of the model tasks' divisors (tasks/schedule.hpp)
-  static constexpr std::uint64_t kLead = 16;  // ticks between the decision and the boundary, at least
+  static constexpr std::uint64_t kLead = 16;            // ticks between the decision and the boundary, at least
 
   struct Phase {
     bool frozen = false;
@@ -82,10 +82,10 @@ class SimClock {
 
  private:
   struct Boundary {
-    std::uint64_t tick = 0;     // executive tick from which
-    bool frozen = false;        // the clock is frozen (or runs)
-    std::uint64_t offset = 0;   // ticks frozen before `tick`
-    std::uint32_t restarts = 0; // restarts planned up to this boundary
+    std::uint64_t tick = 0;      // executive tick from which
+    bool frozen = false;         // the clock is frozen (or runs)
+    std::uint64_t offset = 0;    // ticks frozen before `tick`
+    std::uint32_t restarts = 0;  // restarts planned up to this boundary
   };
   std::uint64_t add(bool freeze, std::uint32_t restarts, std::uint64_t k) noexcept;
   // The newest boundary planned (the writer's copy), null before the first.

@@ -17,10 +17,10 @@ namespace hsim::tasks {
 
 // The flight step's messages (flight/messages.hpp), carried by the channels.
 using flight::AfcsOut;
-using flight::SelectionOut;
 using flight::PilotOut;
 using flight::reciprocal_deg;
 using flight::SeaSummary;
+using flight::SelectionOut;
 using flight::SimState;
 
 using flight::MissionResult;
@@ -39,19 +39,19 @@ struct MotionReport {
   std::uint64_t stale_steps = 0;         // steps without a fresh vehicle state
   std::uint64_t watchdog_parks = 0;      // parks the input watchdog started
   // The platform's status datagrams ([motion.output] status_timeout_ms).
-  std::uint64_t platform_statuses = 0;   // received
-  bool platform_silent = false;          // none for the timeout (now)
-  std::uint8_t platform_mode = 0;        // hal::PlatformMode of the newest
+  std::uint64_t platform_statuses = 0;       // received
+  bool platform_silent = false;              // none for the timeout (now)
+  std::uint8_t platform_mode = 0;            // hal::PlatformMode of the newest
   std::uint64_t platform_silent_faults = 0;  // faults (park, latched) it caused
-  double platform_silent_s = -1.0;       // drive time of the last one (-1: none)
-  std::uint64_t limited_steps = 0;       // steps on which a shaper limit was binding
-  double engaged_s = 0.0;                // time spent Engaged
-  double last_fresh_s = 0.0;             // drive time (steps x period) of the newest fresh state
-  double watchdog_park_s = -1.0;         // drive time the last watchdog park began (-1: none)
-  double max_speed_mps = 0.0;            // largest |actuator speed| commanded
+  double platform_silent_s = -1.0;           // drive time of the last one (-1: none)
+  std::uint64_t limited_steps = 0;           // steps on which a shaper limit was binding
+  double engaged_s = 0.0;                    // time spent Engaged
+  double last_fresh_s = 0.0;                 // drive time (steps x period) of the newest fresh state
+  double watchdog_park_s = -1.0;             // drive time the last watchdog park began (-1: none)
+  double max_speed_mps = 0.0;                // largest |actuator speed| commanded
   double max_accel_mps2 = 0.0;
   std::array<double, 6> length_m{};
-  std::array<double, 6> pose{};          // x, y, z (m), roll, pitch, yaw (rad)
+  std::array<double, 6> pose{};  // x, y, z (m), roll, pitch, yaw (rad)
 };
 static_assert(std::is_trivially_copyable_v<MotionReport>);
 
@@ -61,15 +61,15 @@ struct LoadingReport {
   bool link_open = false;
   std::uint64_t commands_sent = 0;
   std::uint64_t send_errors = 0;
-  std::uint64_t reports = 0;             // loader reports accepted
-  std::uint64_t rejected_datagrams = 0;  // from anyone but the loader, dropped before decoding
-  std::uint64_t rejected_reports = 0;    // from the loader, not flown (NaN positions)
-  std::uint64_t stale_transitions = 0;   // axes going stale (hub counters)
-  bool link_fresh = false;               // a report within the link timeout
-  std::uint32_t loader_status = 0;       // hal::kLoaderStatus* bits of the newest report
-  std::array<double, 4> trim_command_m{};  // spring centre sent (AFCS parallel trim)
-  std::array<double, 4> position_m{};      // stick positions reported
-  std::array<double, 4> reported_trim_m{}; // spring centre the loader reports in use
+  std::uint64_t reports = 0;                // loader reports accepted
+  std::uint64_t rejected_datagrams = 0;     // from anyone but the loader, dropped before decoding
+  std::uint64_t rejected_reports = 0;       // from the loader, not flown (NaN positions)
+  std::uint64_t stale_transitions = 0;      // axes going stale (hub counters)
+  bool link_fresh = false;                  // a report within the link timeout
+  std::uint32_t loader_status = 0;          // hal::kLoaderStatus* bits of the newest report
+  std::array<double, 4> trim_command_m{};   // spring centre sent (AFCS parallel trim)
+  std::array<double, 4> position_m{};       // stick positions reported
+  std::array<double, 4> reported_trim_m{};  // spring centre the loader reports in use
 };
 static_assert(std::is_trivially_copyable_v<LoadingReport>);
 
@@ -79,7 +79,7 @@ struct VisualLatencyReport {
   std::uint64_t frames = 0;       // measured
   std::uint64_t over_budget = 0;  // of them, over the budget
   double budget_us = 0.0;
-  double last_us = 0.0;           // the newest frame's
+  double last_us = 0.0;               // the newest frame's
   double p50_us = 0.0, p99_us = 0.0;  // refreshed every VisualTask::kPercentileEvery frames
   double max_us = 0.0;
 };

@@ -36,8 +36,8 @@ struct ScheduleRow {
   // starts again at a restart's boundary, on the simulated tick (the
   // dynamics task reads the clock itself, the others through a FrozenGate).
   bool model;
-  bool (*present)(const SimSetup&);              // null: always in the table
-  std::uint32_t (*divisor)(const SimSetup&);     // null: the spec's
+  bool (*present)(const SimSetup&);               // null: always in the table
+  std::uint32_t (*divisor)(const SimSetup&);      // null: the spec's
   std::unique_ptr<rt::Task> (*make)(TaskParts&);  // builds the task with its channels
 };
 
@@ -48,11 +48,11 @@ std::unique_ptr<rt::Task> make_visual_task(TaskParts&);
 std::unique_ptr<rt::Task> make_pilot_task(TaskParts&);
 std::unique_ptr<rt::Task> make_motion_task(TaskParts&);
 std::unique_ptr<rt::Task> make_loading_task(TaskParts&);
-bool visual_task_present(const SimSetup&);   // a visual destination is configured
+bool visual_task_present(const SimSetup&);            // a visual destination is configured
 std::uint32_t visual_task_divisor(const SimSetup&);   // the rig's [visual] divisor (default 6)
-bool motion_task_present(const SimSetup&);   // the rig file has [motion]
+bool motion_task_present(const SimSetup&);            // the rig file has [motion]
 std::uint32_t motion_task_divisor(const SimSetup&);   // [motion] divisor (1..6)
-bool loading_task_present(const SimSetup&);  // the rig file has [loading]
+bool loading_task_present(const SimSetup&);           // the rig file has [loading]
 std::uint32_t loading_task_divisor(const SimSetup&);  // from the [loading.link] rate
 
 // SAS and autopilot run at odd ticks, the visual task at even ones (multiples

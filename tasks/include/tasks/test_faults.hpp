@@ -27,13 +27,13 @@ using flight::kTestHooks;
 
 struct OverrunStorm {
   TaskId task = TaskId::kDynamics;
-  double at_s = -1.0;           // < 0: none
+  double at_s = -1.0;  // < 0: none
   std::uint32_t releases = 0;
   double burn_ms = 0.0;
 };
 
 struct TestFaults {
-  double nan_at_s = -1.0;       // < 0: none
+  double nan_at_s = -1.0;  // < 0: none
   static constexpr std::size_t kMaxStorms = 8;
   std::array<OverrunStorm, kMaxStorms> storms{};
   std::size_t storm_count = 0;

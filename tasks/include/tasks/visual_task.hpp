@@ -36,7 +36,7 @@ class VisualTask final : public rt::Task {
   struct Io {
     const rt::Latest<SimState>& state_sub;
     rt::Latest<VisualLatencyReport>* visual_latency_pub = nullptr;  // null: not published
-    const SimClock* clock = nullptr;  // the IOS's freeze clock; null: never frozen
+    const SimClock* clock = nullptr;                                // the IOS's freeze clock; null: never frozen
     // The scene description sent with the frames (hsim-visual destinations);
     // null: none. Its sea follows the state's (an instructor's new sea).
     const hal::VisualScene* scene = nullptr;
@@ -69,7 +69,8 @@ class VisualTask final : public rt::Task {
   std::size_t violation_count_ = 0;
   std::uint64_t seq_ = 0;
   hal::VisualScene scene_{};
-  hal::SceneSpectrum sea_spectrum_ = hal::SceneSpectrum::kJonswap;  // of a sea with waves (the scenario's; JONSWAP if it was calm)
+  hal::SceneSpectrum sea_spectrum_ =
+      hal::SceneSpectrum::kJonswap;  // of a sea with waves (the scenario's; JONSWAP if it was calm)
   VisualLatencyReport report_{};
   std::int64_t last_measured_end_ns_ = 0;  // the dynamics step of the newest frame measured
 };

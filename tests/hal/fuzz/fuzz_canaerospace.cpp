@@ -40,7 +40,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     data += n;
     size -= n;
     CasMessage m;
-    if (decode_canaerospace(f, m) == DecodeResult::kOk && !(std::isfinite(m.value) && std::fabs(m.value) <= 1.0)) std::abort();
+    if (decode_canaerospace(f, m) == DecodeResult::kOk && !(std::isfinite(m.value) && std::fabs(m.value) <= 1.0))
+      std::abort();
     dec.handle(f, out, c);
   }
   for (std::size_t a = 0; a < kAxisCount; ++a) {

@@ -20,7 +20,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (encode(st, out) != PlatformStatus::kSize) std::abort();
     PlatformStatus e;
     if (!decode(out, e) || e.seq != st.seq || e.mode != st.mode || e.command_seq != st.command_seq ||
-        e.platform_time_ns != st.platform_time_ns || std::memcmp(e.length_m.data(), st.length_m.data(), sizeof st.length_m) != 0) {
+        e.platform_time_ns != st.platform_time_ns ||
+        std::memcmp(e.length_m.data(), st.length_m.data(), sizeof st.length_m) != 0) {
       std::abort();
     }
   }

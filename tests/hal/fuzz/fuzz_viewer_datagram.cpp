@@ -16,11 +16,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static viewer::Link link("127.0.0.1", 0);
   link.accept(p, size, static_cast<std::int64_t>(size) * 1000);
   const hal::VisualScene& s = link.scene();
-  if (link.has_scene() && (!std::isfinite(s.heli.rotor_radius_m) || s.heli.blade_count > 8 || s.scenario.back() != '\0')) {
+  if (link.has_scene() &&
+      (!std::isfinite(s.heli.rotor_radius_m) || s.heli.blade_count > 8 || s.scenario.back() != '\0')) {
     std::abort();
   }
   viewer::HeadPose pose;
-  if (viewer::decode_opentrack(p, size, pose) && (size != 48 || !std::isfinite(pose.yaw_deg) || std::abs(pose.x_cm) > 100.0)) {
+  if (viewer::decode_opentrack(p, size, pose) &&
+      (size != 48 || !std::isfinite(pose.yaw_deg) || std::abs(pose.x_cm) > 100.0)) {
     std::abort();
   }
   return 0;

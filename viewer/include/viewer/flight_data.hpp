@@ -17,8 +17,8 @@ struct FlightData {
   double heading_deg = 0.0;          // [0, 360)
   double pitch_deg = 0.0, roll_deg = 0.0;
   double vertical_speed_fpm = 0.0;
-  double turn_rate_dps = 0.0;        // heading rate (standard rate 3 deg/s)
-  double slip_ball = 0.0;            // lateral specific force over vertical: the ball's deflection, right positive
+  double turn_rate_dps = 0.0;  // heading rate (standard rate 3 deg/s)
+  double slip_ball = 0.0;      // lateral specific force over vertical: the ball's deflection, right positive
   double torque_pct = 0.0;
   double torque_limit_pct = 100.0;
   double rotor_pct = 0.0;
@@ -26,11 +26,11 @@ struct FlightData {
   // the ship's axes, its distance and bearing, and the closure rate.
   double spot_ahead_m = 0.0, spot_right_m = 0.0;
   double spot_distance_m = 0.0;
-  double spot_bearing_deg = 0.0;     // true, [0, 360)
+  double spot_bearing_deg = 0.0;           // true, [0, 360)
   double spot_relative_bearing_deg = 0.0;  // from the nose, (-180, 180]
-  double closure_kt = 0.0;           // positive: closing on the spot (horizontal)
+  double closure_kt = 0.0;                 // positive: closing on the spot (horizontal)
   hal::LandingCue cue = hal::LandingCue::kUnavailable;
-  double quiescent_s = -1.0;         // remaining quiescent period, < 0 unknown
+  double quiescent_s = -1.0;  // remaining quiescent period, < 0 unknown
   bool on_deck = false;
 };
 

@@ -22,13 +22,13 @@ enum class LinkState : std::uint8_t { kWaiting, kLive, kLost };
 const char* to_string(LinkState s) noexcept;
 
 struct LinkCounters {
-  std::uint64_t frames = 0;           // hsim-visual frames accepted
-  std::uint64_t scenes = 0;           // scene datagrams accepted
-  std::uint64_t bad_magic = 0;        // neither HSVF nor HSVD (or shorter than a header)
+  std::uint64_t frames = 0;     // hsim-visual frames accepted
+  std::uint64_t scenes = 0;     // scene datagrams accepted
+  std::uint64_t bad_magic = 0;  // neither HSVF nor HSVD (or shorter than a header)
   std::uint64_t bad_version = 0;
   std::uint64_t bad_length = 0;
-  std::uint64_t bad_value = 0;        // a scene with a name without NUL, a NaN, ...
-  std::uint64_t stale = 0;            // a frame older than the newest (reordered): not shown
+  std::uint64_t bad_value = 0;  // a scene with a name without NUL, a NaN, ...
+  std::uint64_t stale = 0;      // a frame older than the newest (reordered): not shown
   std::uint64_t rejected() const noexcept { return bad_magic + bad_version + bad_length + bad_value; }
 };
 

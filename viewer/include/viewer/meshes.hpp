@@ -31,16 +31,16 @@ struct Mesh {
 };
 
 struct ShipMeshes {
-  Mesh hull;          // hull, superstructure, hangar, mast
-  Mesh deck;          // the flight deck and its markings (drawn after the hull, a little above it)
-  Mesh cue_light;     // the landing-period light on the hangar face (its colour is the cue's)
+  Mesh hull;                               // hull, superstructure, hangar, mast
+  Mesh deck;                               // the flight deck and its markings (drawn after the hull, a little above it)
+  Mesh cue_light;                          // the landing-period light on the hangar face (its colour is the cue's)
   std::array<float, 3> hangar_top_ship{};  // where the light is (for a test that looks at it)
 };
 ShipMeshes build_ship(const hal::VisualSceneShip& s);
 
 struct HeliMeshes {
-  Mesh body;   // fuselage, tail boom, fin, wheels, hub
-  Mesh blade;  // one main-rotor blade along +x from the hub, flat in the hub plane, unit flap 0
+  Mesh body;        // fuselage, tail boom, fin, wheels, hub
+  Mesh blade;       // one main-rotor blade along +x from the hub, flat in the hub plane, unit flap 0
   Mesh tail_blade;  // one tail-rotor blade along +z in the tail rotor's plane (x-z)
 };
 HeliMeshes build_heli(const hal::VisualSceneAircraft& a);

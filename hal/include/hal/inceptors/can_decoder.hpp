@@ -16,15 +16,15 @@
 namespace hsim::hal {
 
 struct CanFrame {
-  std::uint32_t id = 0;        // 11 or 29 bit identifier, no flag bits
+  std::uint32_t id = 0;  // 11 or 29 bit identifier, no flag bits
   bool extended = false;
   bool rtr = false;
-  bool error = false;          // error frame (id holds the CAN_ERR_* class bits)
-  bool fd = false;             // CAN FD frame (up to 64 bytes)
-  std::uint8_t fd_flags = 0;   // CANFD_BRS 0x01, CANFD_ESI 0x02
-  std::uint8_t len = 0;        // payload bytes (0..8 classic, 0..64 FD)
+  bool error = false;         // error frame (id holds the CAN_ERR_* class bits)
+  bool fd = false;            // CAN FD frame (up to 64 bytes)
+  std::uint8_t fd_flags = 0;  // CANFD_BRS 0x01, CANFD_ESI 0x02
+  std::uint8_t len = 0;       // payload bytes (0..8 classic, 0..64 FD)
   std::array<std::uint8_t, 64> data{};
-  rt::Nanos t_kernel_ns = 0;   // receive time on CLOCK_MONOTONIC (or the log's time for replays)
+  rt::Nanos t_kernel_ns = 0;  // receive time on CLOCK_MONOTONIC (or the log's time for replays)
 };
 
 // ---- CANaerospace (Stock Flight Systems, "CANaerospace - Interface

@@ -53,7 +53,7 @@ class EvdevDecoder {
   std::array<std::int32_t, kAbsCount> abs_min_{};
   std::array<std::int32_t, kAbsCount> abs_max_{};
   std::array<bool, kAbsCount> abs_known_{};
-  std::vector<std::int32_t> pending_axis_;   // per axis binding
+  std::vector<std::int32_t> pending_axis_;  // per axis binding
   std::vector<bool> pending_axis_set_;
   std::vector<std::int8_t> pending_button_;  // -1 = unchanged
   bool any_pending_ = false;

@@ -16,13 +16,13 @@ inline constexpr std::uint32_t kHidPageSimulation = 0x02;
 inline constexpr std::uint32_t kHidPageButton = 0x09;
 
 struct HidField {
-  std::uint8_t report_id = 0;   // 0 when the device uses no report ids
-  std::uint32_t bit_offset = 0; // from the first data byte (after the report id byte)
-  std::uint32_t bit_size = 0;   // of one element
-  std::uint32_t count = 1;      // elements (array fields); 1 for variable fields
-  bool is_array = false;        // array: each element holds a usage index (buttons as a list)
+  std::uint8_t report_id = 0;    // 0 when the device uses no report ids
+  std::uint32_t bit_offset = 0;  // from the first data byte (after the report id byte)
+  std::uint32_t bit_size = 0;    // of one element
+  std::uint32_t count = 1;       // elements (array fields); 1 for variable fields
+  bool is_array = false;         // array: each element holds a usage index (buttons as a list)
   bool is_relative = false;
-  bool is_constant = false;     // padding
+  bool is_constant = false;  // padding
   std::int32_t logical_min = 0;
   std::int32_t logical_max = 0;
   std::uint32_t usage = 0;      // (page << 16) | id, for variable fields
@@ -31,7 +31,7 @@ struct HidField {
 };
 
 struct HidReportDescriptor {
-  std::vector<HidField> fields;       // input fields only, constant (padding) fields omitted
+  std::vector<HidField> fields;  // input fields only, constant (padding) fields omitted
   std::vector<std::uint8_t> report_ids;
   std::vector<std::uint32_t> report_bits;  // per entry of report_ids, data bits (without id byte)
   bool uses_report_ids = false;
@@ -44,9 +44,9 @@ struct HidReportDescriptor {
 };
 
 // Limits that keep a hostile descriptor from costing memory or time.
-inline constexpr std::size_t kHidMaxDescriptorBytes = 4096;   // HID_MAX_DESCRIPTOR_SIZE
+inline constexpr std::size_t kHidMaxDescriptorBytes = 4096;  // HID_MAX_DESCRIPTOR_SIZE
 inline constexpr std::size_t kHidMaxFields = 4096;
-inline constexpr std::size_t kHidMaxReportBits = 4096 * 8;    // HID_MAX_BUFFER_SIZE bytes
+inline constexpr std::size_t kHidMaxReportBits = 4096 * 8;  // HID_MAX_BUFFER_SIZE bytes
 
 // Returns false with a message in `error` for a malformed descriptor
 // (truncated item, unbalanced collection or push/pop, report too large,
@@ -65,12 +65,12 @@ std::uint32_t hid_extract_bits(const std::uint8_t* data, std::size_t len, std::u
 
 // Where button n (1-based) is: a variable bit field, or an array field.
 struct HidButtonRef {
-  int field = -1;          // index into fields
-  bool in_array = false;   // array: pressed when any element equals the usage
+  int field = -1;         // index into fields
+  bool in_array = false;  // array: pressed when any element equals the usage
   std::uint32_t usage = 0;
 };
 HidButtonRef hid_find_button(const HidReportDescriptor& d, std::uint32_t number) noexcept;
-bool hid_button_pressed(const HidReportDescriptor& d, const HidButtonRef& b, const std::uint8_t* report, std::size_t len,
-                        bool& pressed) noexcept;
+bool hid_button_pressed(const HidReportDescriptor& d, const HidButtonRef& b, const std::uint8_t* report,
+                        std::size_t len, bool& pressed) noexcept;
 
 }  // namespace hsim::hal

@@ -93,7 +93,9 @@ class InputAgeMeter {
   }
 
   std::size_t devices() const noexcept { return per_device_.size(); }
-  const InputAgeStats* device(std::size_t d) const noexcept { return d < per_device_.size() ? &per_device_[d] : nullptr; }
+  const InputAgeStats* device(std::size_t d) const noexcept {
+    return d < per_device_.size() ? &per_device_[d] : nullptr;
+  }
   const InputAgeStats& first_read() const noexcept { return *first_read_; }
 
  private:

@@ -38,9 +38,9 @@ enum class InceptorEventKind : std::uint8_t {
 struct InceptorEvent {
   rt::Nanos t_ns = 0;
   InceptorEventKind kind = InceptorEventKind::kChannelStale;
-  std::uint8_t device = 0xff;  // rig device index, 0xff = none
-  std::uint8_t channel = 0xff; // axis index, kAxisCount = buttons, 0xff = none
-  std::uint8_t value = 0;      // new ChannelState, FailSafe or bus status bits
+  std::uint8_t device = 0xff;   // rig device index, 0xff = none
+  std::uint8_t channel = 0xff;  // axis index, kAxisCount = buttons, 0xff = none
+  std::uint8_t value = 0;       // new ChannelState, FailSafe or bus status bits
 };
 std::string describe_event(const InceptorEvent& e, const RigSpec& rig);
 
@@ -76,12 +76,12 @@ class InceptorHub {
  private:
   struct Channel {
     bool mapped = false;
-    bool event_driven = false;   // all providers send on change only
+    bool event_driven = false;  // all providers send on change only
     rt::Nanos stale_ns = 0;
     rt::Nanos failed_ns = 0;
-    rt::Nanos t_alive_ns = 0;    // last instant the channel was known good
+    rt::Nanos t_alive_ns = 0;  // last instant the channel was known good
     std::uint8_t device = 0xff;
-    std::uint32_t providers = 0; // bit mask of rig devices that drive it
+    std::uint32_t providers = 0;  // bit mask of rig devices that drive it
   };
   void emit(rt::Nanos t, InceptorEventKind k, std::size_t device, std::size_t channel, std::uint8_t value) noexcept;
   bool judge(std::size_t ch, rt::Nanos now, ChannelState& state) noexcept;

@@ -18,8 +18,8 @@
 namespace hsim::hal {
 
 struct IoThreadOptions {
-  int priority = 0;   // SCHED_FIFO priority of the I/O thread; 0 = SCHED_OTHER
-  int cpu = -1;       // CPU affinity; -1 = any
+  int priority = 0;  // SCHED_FIFO priority of the I/O thread; 0 = SCHED_OTHER
+  int cpu = -1;      // CPU affinity; -1 = any
 };
 
 // A copy of every counter, published by the I/O thread for reports.

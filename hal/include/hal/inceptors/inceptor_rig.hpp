@@ -26,12 +26,12 @@ const char* device_kind_name(DeviceKind k) noexcept;
 
 // Stable identity of a device. Empty / zero fields match anything.
 struct DeviceMatch {
-  std::uint16_t vendor = 0;   // USB VID (evdev, hidraw)
-  std::uint16_t product = 0;  // USB PID
-  std::string serial;         // USB serial ("uniq" in evdev, HIDIOCGRAWUNIQ in hidraw)
-  std::string name;           // device name substring
-  std::string path;           // explicit node (/dev/input/event3); discouraged: not stable
-  int can_node = -1;          // CANaerospace node id (0..255), -1 = any
+  std::uint16_t vendor = 0;      // USB VID (evdev, hidraw)
+  std::uint16_t product = 0;     // USB PID
+  std::string serial;            // USB serial ("uniq" in evdev, HIDIOCGRAWUNIQ in hidraw)
+  std::string name;              // device name substring
+  std::string path;              // explicit node (/dev/input/event3); discouraged: not stable
+  int can_node = -1;             // CANaerospace node id (0..255), -1 = any
   std::string describe() const;  // "044f:0402:SN123" or "node 12"
 };
 
@@ -60,14 +60,14 @@ struct ButtonBinding {
 struct CanSignal {
   std::string name;
   std::uint32_t can_id = 0;
-  bool extended = false;      // 29-bit identifier
+  bool extended = false;  // 29-bit identifier
   std::uint32_t byte_offset = 0;
-  std::uint32_t bit_offset = 0;  // 0..7, from the least significant bit of the extracted word
-  std::uint32_t width_bits = 16; // 1..32
+  std::uint32_t bit_offset = 0;   // 0..7, from the least significant bit of the extracted word
+  std::uint32_t width_bits = 16;  // 1..32
   bool big_endian = false;
   bool is_signed = false;
-  bool is_float = false;      // IEEE 754 binary32 (width_bits must be 32)
-  double scale = 1.0;         // physical = raw * scale + offset
+  bool is_float = false;  // IEEE 754 binary32 (width_bits must be 32)
+  double scale = 1.0;     // physical = raw * scale + offset
   double offset = 0.0;
   double valid_min = -1e300;  // physical values outside [valid_min, valid_max] are rejected
   double valid_max = 1e300;
@@ -89,8 +89,8 @@ struct DeviceSpec {
   std::string name;
   DeviceKind kind = DeviceKind::kScripted;
   DeviceMatch match;
-  double period_ms = 10.0;   // expected update period (for staleness)
-  bool required = true;      // a missing required device is a caution at start
+  double period_ms = 10.0;  // expected update period (for staleness)
+  bool required = true;     // a missing required device is a caution at start
   // evdev
   bool grab = false;
   // hidraw
@@ -102,7 +102,7 @@ struct DeviceSpec {
   CanProtocol protocol = CanProtocol::kCanAerospace;
   bool can_fd = true;
   std::vector<CanSignal> signals;
-  double flood_max_hz = 0.0;   // per-identifier accepted rate; 0 = 4 x (1 / period), at least 1000 Hz
+  double flood_max_hz = 0.0;  // per-identifier accepted rate; 0 = 4 x (1 / period), at least 1000 Hz
   // udp
   std::string bind_address = "127.0.0.1";
   std::uint16_t port = 47011;

@@ -34,16 +34,16 @@ bool parse_axis(std::string_view name, Axis& out) noexcept;
 
 // Buttons, one bit each in InceptorSample::buttons.
 enum class Button : std::uint8_t {
-  kTrimRelease = 0,      // cyclic force-trim release (held: trim follows the stick)
-  kBeepTrimFwd,          // cyclic 4-way beep trim (coolie hat)
+  kTrimRelease = 0,  // cyclic force-trim release (held: trim follows the stick)
+  kBeepTrimFwd,      // cyclic 4-way beep trim (coolie hat)
   kBeepTrimAft,
   kBeepTrimLeft,
   kBeepTrimRight,
   kAfcsEngage,
-  kAfcsDisengage,        // cyclic AFCS/autopilot disconnect
-  kPedalTrimRelease,     // pedal (yaw) trim release / feet-on-pedals switch
+  kAfcsDisengage,     // cyclic AFCS/autopilot disconnect
+  kPedalTrimRelease,  // pedal (yaw) trim release / feet-on-pedals switch
   kCollectiveTrimRelease,
-  kCollectiveBeepUp,     // collective head: beep (NR / altitude) up, down
+  kCollectiveBeepUp,  // collective head: beep (NR / altitude) up, down
   kCollectiveBeepDown,
   kAltitudeHold,
   kHoverHold,
@@ -63,8 +63,8 @@ enum class ChannelState : std::uint8_t {
   kNoSource = 0,  // nothing in the rig provides this channel
   kWaiting,       // mapped, but no valid input yet since start or replug
   kValid,
-  kStale,         // no input for 3 expected periods (at most 50 ms): last value held, caution
-  kFailed,        // no input for 500 ms: the configured fail-safe applies
+  kStale,   // no input for 3 expected periods (at most 50 ms): last value held, caution
+  kFailed,  // no input for 500 ms: the configured fail-safe applies
 };
 std::string_view channel_state_name(ChannelState s) noexcept;
 
@@ -79,39 +79,39 @@ bool parse_failsafe(std::string_view name, FailSafe& out) noexcept;
 
 // Summary flags in InceptorSample::status.
 enum StatusBits : std::uint32_t {
-  kStatusCaution = 1u << 0,       // at least one channel stale
-  kStatusFailed = 1u << 1,        // at least one channel failed
-  kStatusDeviceLost = 1u << 2,    // a configured device is unplugged / unreachable
-  kStatusBusWarning = 1u << 3,    // a CAN controller reports error-warning or error-passive
-  kStatusBusOff = 1u << 4,        // a CAN controller is bus-off
-  kStatusRejecting = 1u << 5,     // inputs were rejected since the previous sample
-  kStatusResynced = 1u << 6,      // an evdev SYN_DROPPED resync happened since the previous sample
-  kStatusReplay = 1u << 7,        // the inputs come from a replay or a script
+  kStatusCaution = 1u << 0,     // at least one channel stale
+  kStatusFailed = 1u << 1,      // at least one channel failed
+  kStatusDeviceLost = 1u << 2,  // a configured device is unplugged / unreachable
+  kStatusBusWarning = 1u << 3,  // a CAN controller reports error-warning or error-passive
+  kStatusBusOff = 1u << 4,      // a CAN controller is bus-off
+  kStatusRejecting = 1u << 5,   // inputs were rejected since the previous sample
+  kStatusResynced = 1u << 6,    // an evdev SYN_DROPPED resync happened since the previous sample
+  kStatusReplay = 1u << 7,      // the inputs come from a replay or a script
 };
 
 // Rig devices a sample can name (AxisChannel::device; bit masks of devices are 32 bits).
 inline constexpr std::size_t kMaxDevices = 32;
 
 struct AxisChannel {
-  float value = 0.0f;              // calibrated, in [axis_min, axis_max]
+  float value = 0.0f;  // calibrated, in [axis_min, axis_max]
   ChannelState state = ChannelState::kNoSource;
-  std::uint8_t device = 0xff;      // index of the rig device that last drove it
+  std::uint8_t device = 0xff;  // index of the rig device that last drove it
   std::uint16_t reserved = 0;
-  std::uint32_t updates = 0;       // valid updates received (wraps)
-  rt::Nanos t_kernel_ns = 0;       // kernel receive time of the last valid input (CLOCK_MONOTONIC)
+  std::uint32_t updates = 0;  // valid updates received (wraps)
+  rt::Nanos t_kernel_ns = 0;  // kernel receive time of the last valid input (CLOCK_MONOTONIC)
 };
 
 struct InceptorSample {
-  std::uint64_t seq = 0;           // publication number, +1 per sample published
-  rt::Nanos t_kernel_ns = 0;       // kernel receive time of the newest input in this sample
-  rt::Nanos t_read_ns = 0;         // when the I/O thread read that input (CLOCK_MONOTONIC)
-  rt::Nanos t_publish_ns = 0;      // when this sample was published
+  std::uint64_t seq = 0;       // publication number, +1 per sample published
+  rt::Nanos t_kernel_ns = 0;   // kernel receive time of the newest input in this sample
+  rt::Nanos t_read_ns = 0;     // when the I/O thread read that input (CLOCK_MONOTONIC)
+  rt::Nanos t_publish_ns = 0;  // when this sample was published
   std::array<AxisChannel, kAxisCount> axes{};
-  std::uint64_t buttons = 0;       // bit i = Button(i) pressed
+  std::uint64_t buttons = 0;  // bit i = Button(i) pressed
   ChannelState buttons_state = ChannelState::kNoSource;
   FailSafe failsafe = FailSafe::kNone;  // active fail-safe (kNone while everything mapped is valid or stale)
   std::uint16_t reserved = 0;
-  std::uint32_t status = 0;        // StatusBits
+  std::uint32_t status = 0;          // StatusBits
   std::uint32_t rejected_total = 0;  // inputs rejected since start (all devices, all reasons; wraps)
 
   const AxisChannel& axis(Axis a) const noexcept { return axes[static_cast<std::size_t>(a)]; }

@@ -22,8 +22,9 @@ namespace hsim::hal {
 // previous keyframe, else the value steps at t_s.
 struct Keyframe {
   double t_s = 0.0;
-  std::array<double, kAxisCount> axes{std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN(),
-                                      std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+  std::array<double, kAxisCount> axes{
+      std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN(),
+      std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
   std::uint64_t buttons = 0;
   bool ramp = false;
 };

@@ -13,32 +13,32 @@ namespace hsim::hal {
 
 // Counters of one source. Written only by the thread that polls it.
 struct SourceCounters {
-  std::uint64_t frames = 0;            // frames / reports / datagrams / event packets seen
-  std::uint64_t accepted = 0;          // that changed at least one channel
-  std::uint64_t rejected_length = 0;   // wrong length / DLC / truncated
-  std::uint64_t rejected_type = 0;     // wrong data type, version, magic, report id
-  std::uint64_t rejected_range = 0;    // value outside its valid range
+  std::uint64_t frames = 0;           // frames / reports / datagrams / event packets seen
+  std::uint64_t accepted = 0;         // that changed at least one channel
+  std::uint64_t rejected_length = 0;  // wrong length / DLC / truncated
+  std::uint64_t rejected_type = 0;    // wrong data type, version, magic, report id
+  std::uint64_t rejected_range = 0;   // value outside its valid range
   std::uint64_t rejected_nonfinite = 0;
-  std::uint64_t rejected_flood = 0;    // over the per-identifier rate limit
-  std::uint64_t rejected_peer = 0;     // datagram from a peer not configured / foreign CAN node
-  std::uint64_t rejected_sequence = 0; // duplicate or older sequence / message code
-  std::uint64_t sequence_gaps = 0;     // frames missing according to sequence / message codes
-  std::uint64_t unmapped = 0;          // valid frames nothing is bound to
-  std::uint64_t resyncs = 0;           // evdev SYN_DROPPED
+  std::uint64_t rejected_flood = 0;     // over the per-identifier rate limit
+  std::uint64_t rejected_peer = 0;      // datagram from a peer not configured / foreign CAN node
+  std::uint64_t rejected_sequence = 0;  // duplicate or older sequence / message code
+  std::uint64_t sequence_gaps = 0;      // frames missing according to sequence / message codes
+  std::uint64_t unmapped = 0;           // valid frames nothing is bound to
+  std::uint64_t resyncs = 0;            // evdev SYN_DROPPED
   std::uint64_t disconnects = 0;
   std::uint64_t reconnects = 0;
-  std::uint64_t error_frames = 0;      // CAN error frames
-  std::uint64_t bus_warning = 0;       // transitions into error-warning
-  std::uint64_t bus_passive = 0;       // transitions into error-passive
+  std::uint64_t error_frames = 0;  // CAN error frames
+  std::uint64_t bus_warning = 0;   // transitions into error-warning
+  std::uint64_t bus_passive = 0;   // transitions into error-passive
   std::uint64_t bus_off = 0;
   std::uint64_t bus_restarts = 0;
   std::uint64_t read_errors = 0;
-  std::uint64_t kernel_drops = 0;      // frames the kernel dropped (socket queue full, SO_RXQ_OVFL)
-  std::uint64_t no_timestamp = 0;      // frames without a kernel timestamp (read time used)
+  std::uint64_t kernel_drops = 0;  // frames the kernel dropped (socket queue full, SO_RXQ_OVFL)
+  std::uint64_t no_timestamp = 0;  // frames without a kernel timestamp (read time used)
 
   std::uint64_t rejected() const noexcept {
-    return rejected_length + rejected_type + rejected_range + rejected_nonfinite + rejected_flood +
-           rejected_peer + rejected_sequence;
+    return rejected_length + rejected_type + rejected_range + rejected_nonfinite + rejected_flood + rejected_peer +
+           rejected_sequence;
   }
 };
 
@@ -57,7 +57,7 @@ struct SourceOutput {
   bool buttons_fresh = false;
   rt::Nanos t_buttons_kernel_ns = 0;
   rt::Nanos t_read_ns = 0;
-  std::uint32_t flags = 0;         // StatusBits the source raises (bus state, resync, replay)
+  std::uint32_t flags = 0;  // StatusBits the source raises (bus state, resync, replay)
 
   void clear() noexcept { *this = SourceOutput{}; }
   void set_axis(Axis a, double v, rt::Nanos t_kernel, double raw = 0.0) noexcept {
@@ -77,9 +77,9 @@ struct SourceOutput {
 };
 
 enum class PollStatus : std::uint8_t {
-  kOk = 0,       // read what was there (possibly nothing)
-  kDisconnected, // the device went away; the hub will call reopen() later
-  kError,        // a read error that did not lose the device (counted)
+  kOk = 0,        // read what was there (possibly nothing)
+  kDisconnected,  // the device went away; the hub will call reopen() later
+  kError,         // a read error that did not lose the device (counted)
 };
 
 class InceptorSource {

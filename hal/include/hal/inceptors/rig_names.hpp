@@ -23,8 +23,8 @@ inline constexpr std::size_t kKeyCount = 0x300;
 bool evdev_code_from_name(std::uint16_t type, const std::string& name, std::uint32_t& code) noexcept;
 
 struct UdpPeer {
-  in_addr_t address = 0;  // network order
-  std::uint16_t port = 0; // host order, 0 = any
+  in_addr_t address = 0;   // network order
+  std::uint16_t port = 0;  // host order, 0 = any
 };
 // "127.0.0.1" or "10.0.0.5:47012"; false if malformed.
 bool parse_udp_peer(const std::string& text, UdpPeer& out) noexcept;

@@ -16,17 +16,17 @@ inline constexpr std::uint16_t kLoaderProtocolVersion = 1;
 enum class LoaderPacketType : std::uint8_t { kCommand = 1, kReport = 2, kHeartbeat = 3 };
 
 struct LoaderAxisCommand {
-  float trim_m = 0.0f;                // spring centre (AFCS parallel trim / beep applied by the host)
+  float trim_m = 0.0f;  // spring centre (AFCS parallel trim / beep applied by the host)
   float gradient_N_per_m = 0.0f;
   float breakout_N = 0.0f;
   float friction_N = 0.0f;
   float damping_Ns_per_m = 0.0f;
-  float force_offset_N = 0.0f;        // extra force the host adds (e.g. stick shaker, g-loading)
+  float force_offset_N = 0.0f;  // extra force the host adds (e.g. stick shaker, g-loading)
 };
-struct LoaderCommand {               // host -> loader, 50-400 Hz
+struct LoaderCommand {  // host -> loader, 50-400 Hz
   std::uint32_t seq = 0;
   std::int64_t time_ns = 0;
-  std::uint8_t flags = 0;             // bit 0: request passive
+  std::uint8_t flags = 0;  // bit 0: request passive
   std::array<LoaderAxisCommand, kLoaderAxes> axis{};
   static constexpr std::size_t kSize = 20 + kLoaderAxes * 24;  // 116
 };
@@ -34,15 +34,15 @@ struct LoaderCommand {               // host -> loader, 50-400 Hz
 struct LoaderAxisReport {
   float position_m = 0.0f;
   float velocity_mps = 0.0f;
-  float force_N = 0.0f;               // measured pilot force at the grip
-  float trim_m = 0.0f;                // spring centre in use (after release / hold)
+  float force_N = 0.0f;  // measured pilot force at the grip
+  float trim_m = 0.0f;   // spring centre in use (after release / hold)
 };
-struct LoaderReport {                // loader -> host, at the command rate or faster
+struct LoaderReport {  // loader -> host, at the command rate or faster
   std::uint32_t seq = 0;
-  std::uint32_t ack_seq = 0;          // last command seq applied
+  std::uint32_t ack_seq = 0;  // last command seq applied
   std::int64_t time_ns = 0;
-  std::uint32_t status = 0;           // bit 0 holding (link lost), bit 1 passive, bit 2 fault
-  std::uint32_t buttons = 0;          // bit 0 force-trim release, 1 beep fwd, 2 beep aft, 3 beep left, 4 beep right, 5.. free
+  std::uint32_t status = 0;   // bit 0 holding (link lost), bit 1 passive, bit 2 fault
+  std::uint32_t buttons = 0;  // bit 0 force-trim release, 1 beep fwd, 2 beep aft, 3 beep left, 4 beep right, 5.. free
   std::array<LoaderAxisReport, kLoaderAxes> axis{};
   static constexpr std::size_t kSize = 32 + kLoaderAxes * 16;  // 96
 };
@@ -95,10 +95,10 @@ enum class LinkLossPolicy : std::uint8_t { kHoldThenPassive = 0, kPassive = 1 };
 struct LoaderInceptorSample {
   std::array<float, kLoaderAxes> position_m{};
   std::array<float, kLoaderAxes> force_N{};
-  std::array<float, kLoaderAxes> trim_m{};   // spring centre the loader uses
+  std::array<float, kLoaderAxes> trim_m{};  // spring centre the loader uses
   std::uint32_t buttons = 0;
   std::uint32_t loader_status = 0;
-  bool stale = true;                  // no report within the timeout: do not fly on it
+  bool stale = true;  // no report within the timeout: do not fly on it
   std::int64_t receive_ns = 0;
   std::uint32_t seq = 0;
 };

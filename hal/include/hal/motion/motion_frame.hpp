@@ -28,8 +28,8 @@ namespace hsim::hal {
 
 inline constexpr std::size_t kFrameChannels = 16;
 // Channel indices of the names.
-inline constexpr std::size_t kChannelL1 = 0;      // L1..L6 = 0..5
-inline constexpr std::size_t kChannelSurge = 6;   // surge, sway, heave, roll, pitch, yaw = 6..11
+inline constexpr std::size_t kChannelL1 = 0;     // L1..L6 = 0..5
+inline constexpr std::size_t kChannelSurge = 6;  // surge, sway, heave, roll, pitch, yaw = 6..11
 
 struct FrameField {
   enum class Kind : std::uint8_t { kLiteral, kBinaryBE, kBinaryLE, kDecimal };
@@ -40,8 +40,8 @@ struct FrameField {
 };
 
 struct FrameFormat {
-  std::vector<FrameField> fields;   // parsed once, at configuration time
-  std::size_t size_bytes = 0;       // frame length (fixed)
+  std::vector<FrameField> fields;  // parsed once, at configuration time
+  std::size_t size_bytes = 0;      // frame length (fixed)
 };
 
 // Parses a format string; on error returns nullopt and sets `error`

@@ -21,19 +21,19 @@ namespace hsim::hal {
 
 struct MotionSample {
   bool output_enabled = false;
-  std::uint8_t state = 0;                  // motion::SafetyState
-  std::array<double, 6> length_m{};        // shaped actuator commands
-  std::array<double, 6> pose{};            // x, y, z (m), roll, pitch, yaw (rad)
+  std::uint8_t state = 0;            // motion::SafetyState
+  std::array<double, 6> length_m{};  // shaped actuator commands
+  std::array<double, 6> pose{};      // x, y, z (m), roll, pitch, yaw (rad)
 };
 
 struct MotionSenderConfig {
-  bool frame = false;                      // false: HSMO datagrams; true: generic frame
-  std::string frame_format;                // for frame = true
+  bool frame = false;        // false: HSMO datagrams; true: generic frame
+  std::string frame_format;  // for frame = true
   std::string host = "127.0.0.1";
   std::uint16_t port = 4123;
   std::string bind_address = "127.0.0.1";  // hsim's side of the link (hal/udp_peer_rule.hpp)
   double rate_hz = 60.0;
-  double task_rate_hz = 384.6;             // the rate send() is called at
+  double task_rate_hz = 384.6;                    // the rate send() is called at
   double min_length_m = 0.0, max_length_m = 1.0;  // stroke, for L1..L6 channels
   double pose_range_m = 0.15, pose_range_rad = 0.349;
   // The platform answers with HSMO status datagrams (docs/motion-output.md,
@@ -69,10 +69,10 @@ class MotionSender {
   MotionSenderConfig c_;
   FrameFormat format_;
   UdpEndpoint sock_;
-  double phase_ = 1.0;                     // output periods elapsed, send at >= 1
+  double phase_ = 1.0;  // output periods elapsed, send at >= 1
   std::uint32_t seq_ = 0;
   std::uint64_t sent_ = 0, errors_ = 0, ignored_ = 0, statuses_ = 0;
-  std::int64_t last_heard_ns_ = 0;        // newest status, or the first send before any
+  std::int64_t last_heard_ns_ = 0;  // newest status, or the first send before any
   PlatformStatus status_{};
   std::size_t frame_size_ = 0;
   std::array<std::uint8_t, 256> buf_{};

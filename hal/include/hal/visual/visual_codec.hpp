@@ -44,7 +44,7 @@ inline constexpr std::size_t kHsimVisualBytes = 688;
 inline constexpr std::uint16_t kHsimVisualVersion = 2;
 inline constexpr std::array<std::uint8_t, 4> kHsimVisualMagic{'H', 'S', 'V', 'F'};
 inline constexpr std::size_t kHsimVisualSendTimeOffset = 88;  // i64 t_visual_send_ns
-inline constexpr std::size_t kMaxVisualDatagramBytes = 688;  // the largest of the above (hsim-visual)
+inline constexpr std::size_t kMaxVisualDatagramBytes = 688;   // the largest of the above (hsim-visual)
 
 // FGNetFDM v24 for the helicopter (FlightGear's user aircraft, --fdm=null
 // --native-fdm=socket,in,...). Field use:
@@ -112,8 +112,8 @@ struct VehxPose {
   float roll_deg = 0.0f;
 };
 std::size_t encode_vehx(const VehxPose& pose, std::span<std::byte, kXPlaneVehxBytes> out) noexcept;
-VehxPose vehx_heli(const VisualFrame& f) noexcept;                     // index 0
-VehxPose vehx_ship(const VisualFrame& f, std::int32_t index) noexcept; // ship as X-Plane aircraft `index`
+VehxPose vehx_heli(const VisualFrame& f) noexcept;                      // index 0
+VehxPose vehx_ship(const VisualFrame& f, std::int32_t index) noexcept;  // ship as X-Plane aircraft `index`
 
 // X-Plane DREF. Returns 0 (and writes nothing) if the path does not fit in
 // 499 characters plus its NUL.

@@ -40,12 +40,12 @@ struct VisualHeli {
   double altitude_m = 0.0;
   std::array<double, 3> position_ned_m{};
   std::array<double, 4> q_world_body{1.0, 0.0, 0.0, 0.0};  // w, x, y, z
-  double roll_rad = 0.0;   // Euler 3-2-1 of q_world_body
+  double roll_rad = 0.0;                                   // Euler 3-2-1 of q_world_body
   double pitch_rad = 0.0;
-  double yaw_rad = 0.0;    // true heading, (-pi, pi]
+  double yaw_rad = 0.0;  // true heading, (-pi, pi]
   std::array<double, 3> velocity_ned_mps{};
-  std::array<double, 3> omega_body_radps{};        // p, q, r
-  std::array<double, 3> specific_force_body_mps2{}; // accelerometer at the CG (1 g up in hover: z = -9.81)
+  std::array<double, 3> omega_body_radps{};          // p, q, r
+  std::array<double, 3> specific_force_body_mps2{};  // accelerometer at the CG (1 g up in hover: z = -9.81)
   // Main rotor: azimuth of blade 0 (0 = over the tail, positive in the
   // direction of rotation), speed, per-blade flap angle (positive up).
   double rotor_azimuth_rad = 0.0;
@@ -67,7 +67,7 @@ struct VisualShip {
   double latitude_rad = 0.0;
   double longitude_rad = 0.0;
   double altitude_m = 0.0;
-  std::array<double, 3> position_ned_m{};   // ship reference point
+  std::array<double, 3> position_ned_m{};  // ship reference point
   std::array<double, 4> q_world_ship{1.0, 0.0, 0.0, 0.0};
   double roll_rad = 0.0;
   double pitch_rad = 0.0;
@@ -81,16 +81,16 @@ struct VisualShip {
 
 struct VisualHud {
   // HUD attitude and heading are VisualHeli roll/pitch/yaw.
-  double airspeed_mps = 0.0;           // true airspeed
-  double radar_height_m = 0.0;         // radar altimeter: height over the deck when above it, else over the sea
-  double vertical_speed_mps = 0.0;     // positive up (= -velocity_ned.z)
-  double torque_fraction = 0.0;        // main rotor torque / maximum continuous torque
-  double deck_roll_rad = 0.0;          // deck attitude relative to the horizon
+  double airspeed_mps = 0.0;        // true airspeed
+  double radar_height_m = 0.0;      // radar altimeter: height over the deck when above it, else over the sea
+  double vertical_speed_mps = 0.0;  // positive up (= -velocity_ned.z)
+  double torque_fraction = 0.0;     // main rotor torque / maximum continuous torque
+  double deck_roll_rad = 0.0;       // deck attitude relative to the horizon
   double deck_pitch_rad = 0.0;
   LandingCue landing_cue = LandingCue::kUnavailable;
   double landing_period_remaining_s = -1.0;  // remaining quiescent time, < 0 = unknown
-  double distance_to_spot_m = 0.0;     // horizontal distance CG -> landing spot
-  double bearing_to_spot_rad = 0.0;    // true bearing CG -> spot, [0, 2 pi)
+  double distance_to_spot_m = 0.0;           // horizontal distance CG -> landing spot
+  double bearing_to_spot_rad = 0.0;          // true bearing CG -> spot, [0, 2 pi)
 };
 
 // The latency chain of one frame, CLOCK_MONOTONIC ns (durations in ns).
@@ -105,11 +105,11 @@ struct VisualTimestamps {
 };
 
 struct VisualFrame {
-  std::uint64_t seq = 0;            // visual frame counter (+1 per frame)
-  std::uint64_t tick = 0;           // executive base tick of the dynamics step
-  double sim_time_s = 0.0;          // simulated time of the state
-  double utc_s = 0.0;               // its UTC, seconds since 1970-01-01T00:00:00Z (the scenario's place.utc + sim_time_s)
-  std::uint64_t inceptor_seq = 0;   // sequence number of the inceptor sample the state was computed from
+  std::uint64_t seq = 0;    // visual frame counter (+1 per frame)
+  std::uint64_t tick = 0;   // executive base tick of the dynamics step
+  double sim_time_s = 0.0;  // simulated time of the state
+  double utc_s = 0.0;       // its UTC, seconds since 1970-01-01T00:00:00Z (the scenario's place.utc + sim_time_s)
+  std::uint64_t inceptor_seq = 0;         // sequence number of the inceptor sample the state was computed from
   std::uint64_t inceptor_first_tick = 0;  // tick at which the dynamics first read that sample
   VisualTimestamps t;
   VisualHeli heli;

@@ -32,7 +32,7 @@ namespace hsim::hal {
 struct VisualOrigin {
   double latitude_rad = 0.0;
   double longitude_rad = 0.0;
-  double altitude_m = 0.0;   // height of the world origin (the mean sea surface) above the ellipsoid
+  double altitude_m = 0.0;     // height of the world origin (the mean sea surface) above the ellipsoid
   double utc_at_zero_s = 0.0;  // seconds since 1970-01-01T00:00:00Z at sim time 0
 };
 

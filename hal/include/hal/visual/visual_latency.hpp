@@ -48,7 +48,7 @@ struct LatencyPart {
 };
 
 struct LatencyFrame {
-  bool measured = false;   // all needed timestamps present and ordered
+  bool measured = false;  // all needed timestamps present and ordered
   bool violation = false;
   LatencyCause cause = LatencyCause::kLongStep;  // meaningful if violation
   rt::Nanos latency_ns = 0;
@@ -80,7 +80,9 @@ class LatencyMonitor {
   std::uint64_t violations_by(LatencyCause c) const noexcept { return by_cause_[static_cast<std::size_t>(c)]; }
   const rt::Histogram<kBins>& latency() const noexcept { return latency_; }
   const rt::Histogram<kBins>& input_age() const noexcept { return input_age_; }
-  std::uint64_t phase_count(std::size_t ticks) const noexcept { return phase_[ticks < kPhaseBins ? ticks : kPhaseBins - 1]; }
+  std::uint64_t phase_count(std::size_t ticks) const noexcept {
+    return phase_[ticks < kPhaseBins ? ticks : kPhaseBins - 1];
+  }
   rt::Nanos worst_latency_ns() const noexcept { return latency_.max_ns(); }
   // Mean and maximum of each part of L: step CPU (kLongStep), step preempted
   // (kPreemption), release wait (kLateRelease), send (kSlowSend).

@@ -50,9 +50,9 @@ struct VisualLinkConfig {
   std::string fg_ship_callsign = "SHIP";
   std::string fg_ship_model;  // path relative to FG_ROOT; required for flightgear-ship
   // xplane
-  std::int32_t xplane_ship_index = 1;        // X-Plane aircraft slot for the ship; -1 = do not send the ship
+  std::int32_t xplane_ship_index = 1;                // X-Plane aircraft slot for the ship; -1 = do not send the ship
   std::uint32_t xplane_override_period_frames = 64;  // re-send override_planepath etc. every N frames
-  int send_buffer_bytes = 0;                 // SO_SNDBUF; 0 = kernel default
+  int send_buffer_bytes = 0;                         // SO_SNDBUF; 0 = kernel default
   // hsim-visual: the scene datagram (set_scene) follows the frame datagram
   // every this many frames sent to the destination (16: four times a second
   // at the default 64 Hz), so a viewer started late learns the scene quickly.
@@ -122,7 +122,7 @@ class VisualLink {
     Packet pose;  // hsim-visual, FGNetFDM, FG MP or VEHX (heli)
     Packet ship;  // VEHX (ship), xplane only
     std::array<Packet, kDrefCount> drefs{};
-    std::array<Packet, 2> overrides{};  // override_planepath[0], prop_disc/override[0]
+    std::array<Packet, 2> overrides{};        // override_planepath[0], prop_disc/override[0]
     std::array<Packet, kClockCount> clock{};  // use_system_time, local_date_days, zulu_time_sec
   };
 

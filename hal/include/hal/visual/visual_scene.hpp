@@ -34,14 +34,14 @@ struct VisualSceneSea {
   double hs_m = 0.0;
   double tp_s = 0.0;
   double gamma = 0.0;
-  double toward_deg = 0.0;       // mean direction the waves travel toward, NED from north
-  double spreading_s = 0.0;      // cos^(2s) exponent
+  double toward_deg = 0.0;   // mean direction the waves travel toward, NED from north
+  double spreading_s = 0.0;  // cos^(2s) exponent
   double omega_min_over_peak = 0.0;
   double omega_max_over_peak = 0.0;
 };
 
 struct VisualSceneShip {
-  double length_pp_m = 0.0;      // length between perpendiculars, about the reference point
+  double length_pp_m = 0.0;  // length between perpendiculars, about the reference point
   double beam_m = 0.0;
   double draught_m = 0.0;
   std::array<double, 3> spot_ship_m{};  // landing spot, ship FRD from the reference point (z up negative)
@@ -52,12 +52,12 @@ struct VisualSceneShip {
 };
 
 struct VisualSceneAircraft {
-  bool rotor_clockwise = false;        // main rotor seen from above (scene flags bit 0)
-  std::uint32_t blade_count = 0;       // main rotor
+  bool rotor_clockwise = false;   // main rotor seen from above (scene flags bit 0)
+  std::uint32_t blade_count = 0;  // main rotor
   std::uint32_t tail_blade_count = 0;
   double rotor_radius_m = 0.0;
   double shaft_tilt_fwd_rad = 0.0;
-  std::array<double, 3> hub_body_m{};        // body FRD from the CG
+  std::array<double, 3> hub_body_m{};  // body FRD from the CG
   double tail_rotor_radius_m = 0.0;
   std::array<double, 3> tail_hub_body_m{};
   std::array<double, 3> pilot_eye_body_m{};  // the pilot's design eye point
@@ -67,16 +67,16 @@ struct VisualSceneAircraft {
 };
 
 struct VisualScene {
-  std::uint64_t run_id = 0;     // new for every hsim run: a viewer resets what it learnt when it changes
-  std::uint32_t revision = 0;   // +1 whenever the description changes within a run (an instructor's new sea)
+  std::uint64_t run_id = 0;    // new for every hsim run: a viewer resets what it learnt when it changes
+  std::uint32_t revision = 0;  // +1 whenever the description changes within a run (an instructor's new sea)
   std::array<char, kSceneNameBytes> scenario{};
   std::array<char, kSceneNameBytes> aircraft{};
   std::array<char, kSceneNameBytes> ship_name{};
-  double origin_latitude_rad = 0.0;   // the world origin (hal::VisualOrigin)
+  double origin_latitude_rad = 0.0;  // the world origin (hal::VisualOrigin)
   double origin_longitude_rad = 0.0;
   double origin_altitude_m = 0.0;
-  double max_torque_fraction = 0.0;   // torque limit shown on the gauges (1 = maximum continuous)
-  double dynamics_dt_s = 0.0;         // the dynamics step: the stick-to-display budget a viewer measures against
+  double max_torque_fraction = 0.0;  // torque limit shown on the gauges (1 = maximum continuous)
+  double dynamics_dt_s = 0.0;        // the dynamics step: the stick-to-display budget a viewer measures against
   VisualSceneSea sea;
   VisualSceneShip ship;
   VisualSceneAircraft heli;
@@ -89,11 +89,12 @@ std::string_view scene_name(const std::array<char, kSceneNameBytes>& field) noex
 
 inline constexpr std::array<std::uint8_t, 4> kHsimSceneMagic{'H', 'S', 'V', 'D'};
 inline constexpr std::uint16_t kHsimSceneVersion = 1;
-inline constexpr std::size_t kHsimSceneBytes = 8 + 8 + 4 + 4 + 3 * kSceneNameBytes + 4 * 8 +  // header, ids, names, origin
-                                               (4 * 4 + 8 + 7 * 8) +                        // sea (u32 x3 + pad, seed, 7 f64)
-                                               (3 * 8 + 3 * 8 + 3 * 8) +                    // ship
-                                               (2 * 4 + 2 * 8 + 3 * 8 + 8 + 4 * 3 * 8) +    // aircraft
-                                               2 * 8;                                       // version 1's last two
+inline constexpr std::size_t kHsimSceneBytes = 8 + 8 + 4 + 4 + 3 * kSceneNameBytes +
+                                               4 * 8 +                    // header, ids, names, origin
+                                               (4 * 4 + 8 + 7 * 8) +      // sea (u32 x3 + pad, seed, 7 f64)
+                                               (3 * 8 + 3 * 8 + 3 * 8) +  // ship
+                                               (2 * 4 + 2 * 8 + 3 * 8 + 8 + 4 * 3 * 8) +  // aircraft
+                                               2 * 8;                                     // version 1's last two
 
 std::size_t encode_hsim_scene(const VisualScene& s, std::span<std::byte, kHsimSceneBytes> out) noexcept;
 

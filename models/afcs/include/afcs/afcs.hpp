@@ -29,17 +29,17 @@ struct Sensors {
   double p_radps = 0.0;
   double q_radps = 0.0;
   double r_radps = 0.0;
-  double airspeed_mps = 0.0;        // indicated (true, sea-level density here)
-  double baro_altitude_m = 0.0;     // above mean sea level
-  double radar_height_m = 0.0;      // above the surface below (sea or deck)
+  double airspeed_mps = 0.0;     // indicated (true, sea-level density here)
+  double baro_altitude_m = 0.0;  // above mean sea level
+  double radar_height_m = 0.0;   // above the surface below (sea or deck)
   bool radar_valid = true;
-  double climb_rate_mps = 0.0;      // up positive
+  double climb_rate_mps = 0.0;  // up positive
   bool weight_on_wheels = false;
 };
 
 struct PilotInput {
   std::array<double, kAxes> stick{0.0, 0.0, 0.5, 0.0};  // physical inceptor positions
-  bool trim_release = false;        // force-trim release held: the pilot is flying the attitude
+  bool trim_release = false;                            // force-trim release held: the pilot is flying the attitude
   std::array<std::int8_t, 2> beep{0, 0};  // beep trim 4-way: [lon: -1 aft / +1 fwd, lat: -1 left / +1 right]
   bool hands_on_collective = false;
   bool hands_on_pedals = false;
@@ -47,10 +47,10 @@ struct PilotInput {
 
 // Mode requests (panel buttons). The AFCS decides what is actually engaged.
 struct ModeRequest {
-  bool sas = true;                  // pitch, roll and yaw rate damping
-  bool attitude_hold = false;       // pitch and roll attitude retention
+  bool sas = true;             // pitch, roll and yaw rate damping
+  bool attitude_hold = false;  // pitch and roll attitude retention
   bool altitude_hold = false;
-  bool altitude_radar = false;      // hold radar height instead of barometric altitude
+  bool altitude_radar = false;  // hold radar height instead of barometric altitude
   bool heading_hold = false;
   bool airspeed_hold = false;
 };
@@ -105,9 +105,9 @@ struct Params {
 };
 
 struct State {
-  std::array<double, kAxes> trim{0.0, 0.0, 0.5, 0.0};   // parallel actuator positions
-  std::array<double, kAxes> series{0.0, 0.0, 0.0, 0.0}; // series actuator commands
-  double yaw_washout = 0.0;       // high-passed yaw rate state
+  std::array<double, kAxes> trim{0.0, 0.0, 0.5, 0.0};    // parallel actuator positions
+  std::array<double, kAxes> series{0.0, 0.0, 0.0, 0.0};  // series actuator commands
+  double yaw_washout = 0.0;                              // high-passed yaw rate state
   double theta_ref_rad = 0.0, phi_ref_rad = 0.0, psi_ref_rad = 0.0;
   double alt_ref_m = 0.0, v_ref_mps = 0.0;
   double alt_int = 0.0, psi_int = 0.0, v_int = 0.0;

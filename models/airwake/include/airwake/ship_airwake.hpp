@@ -15,10 +15,10 @@ namespace hsim::airwake {
 
 // The ship at this step.
 struct ShipFrame {
-  Vec3 origin_ned_m = Vec3::Zero();              // the ship's reference point (midship, waterline), world
+  Vec3 origin_ned_m = Vec3::Zero();                      // the ship's reference point (midship, waterline), world
   frames::Quat q_world_ship = frames::Quat::Identity();  // its attitude: the table moves with the ship's pose
-  double heading_rad = 0.0;                      // low-frequency heading: the table's velocities turn with it
-  Vec3 velocity_ned_mps = Vec3::Zero();          // low-frequency velocity: the wind over deck is the wind minus it
+  double heading_rad = 0.0;                              // low-frequency heading: the table's velocities turn with it
+  Vec3 velocity_ned_mps = Vec3::Zero();  // low-frequency velocity: the wind over deck is the wind minus it
 };
 
 // The wind over deck: the true wind less the ship's velocity, in the ship's
@@ -34,10 +34,10 @@ WindOverDeck wind_over_deck(double heading_rad, const Vec3& ship_velocity_ned, c
 
 // What the field is at one point, split (for plots, logs and tests).
 struct PointAir {
-  Vec3 mean_ned_mps = Vec3::Zero();        // the wind plus the wake's mean perturbation
+  Vec3 mean_ned_mps = Vec3::Zero();  // the wind plus the wake's mean perturbation
   Vec3 turbulence_ned_mps = Vec3::Zero();
-  double intensity = 0.0;                  // sigma / U there
-  double wake_weight = 0.0;                // Sample::wake_weight
+  double intensity = 0.0;    // sigma / U there
+  double wake_weight = 0.0;  // Sample::wake_weight
 };
 
 class ShipAirwake final : public common::AirField {
@@ -58,7 +58,7 @@ class ShipAirwake final : public common::AirField {
 
   double wod_speed_mps() const noexcept { return wod_speed_; }
   double wod_from_rad() const noexcept { return wod_from_; }  // from the bow, positive from starboard
-  Vec3 to_ship(const Vec3& p_ned_m) const noexcept;            // ship axes of a world point
+  Vec3 to_ship(const Vec3& p_ned_m) const noexcept;           // ship axes of a world point
   const Table& table() const noexcept { return table_; }
 
  private:
@@ -73,8 +73,8 @@ class ShipAirwake final : public common::AirField {
   Vec3 wind_ = Vec3::Zero();
   double wod_speed_ = 0.0, wod_from_ = 0.0;
   Table::AtAngle at_;
-  double ch_ = 1.0, sh_ = 0.0;   // heading's cos and sin
-  double travel_m_ = 0.0;        // how far the air has moved through the box (within its length)
+  double ch_ = 1.0, sh_ = 0.0;  // heading's cos and sin
+  double travel_m_ = 0.0;       // how far the air has moved through the box (within its length)
 };
 
 }  // namespace hsim::airwake

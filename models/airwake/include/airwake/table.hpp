@@ -75,9 +75,9 @@ class Table {
   // The angle's interpolation, worked out once for many points.
   struct AtAngle {
     std::size_t slice0 = 0, slice1 = 0;
-    float t = 0.0F;          // weight of slice1
-    double fade = 0.0;       // 1 within the tabulated angles, to 0 over angle_fade_deg beyond them
-    bool mirrored = false;   // a port wind read from the starboard table
+    float t = 0.0F;            // weight of slice1
+    double fade = 0.0;         // 1 within the tabulated angles, to 0 over angle_fade_deg beyond them
+    bool mirrored = false;     // a port wind read from the starboard table
     Vec3 free = Vec3::Zero();  // free_stream(angle)
   };
   AtAngle at_angle(double angle_rad) const noexcept;

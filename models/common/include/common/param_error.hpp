@@ -11,14 +11,12 @@
 namespace hsim::common {
 
 struct ParamError {
-  std::string key;     // may be empty when the reason names several keys
+  std::string key;  // may be empty when the reason names several keys
   std::string reason;
   // "key: reason" (or the reason alone without a key).
   std::string text() const { return key.empty() ? reason : key + ": " + reason; }
   // The same error one section further out: "rao" + "heave: ..." = "rao.heave: ...".
-  ParamError within(const std::string& section) const {
-    return {key.empty() ? section : section + "." + key, reason};
-  }
+  ParamError within(const std::string& section) const { return {key.empty() ? section : section + "." + key, reason}; }
 };
 
 using Validation = std::optional<ParamError>;

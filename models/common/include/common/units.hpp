@@ -9,12 +9,12 @@ namespace hsim::units {
 inline constexpr double kPi = std::numbers::pi;
 inline constexpr double kDegPerRad = 180.0 / kPi;
 inline constexpr double kRadPerDeg = kPi / 180.0;
-inline constexpr double kMetresPerFoot = 0.3048;           // exact (1959 agreement)
-inline constexpr double kMetresPerNauticalMile = 1852.0;   // exact
+inline constexpr double kMetresPerFoot = 0.3048;          // exact (1959 agreement)
+inline constexpr double kMetresPerNauticalMile = 1852.0;  // exact
 inline constexpr double kMpsPerKnot = 1852.0 / 3600.0;
 inline constexpr double kMpsPerFpm = 0.3048 / 60.0;
-inline constexpr double kWattsPerHp = 745.6998715822702;   // mechanical horsepower
-inline constexpr double kStandardGravity_mps2 = 9.80665;   // exact (CGPM 1901)
+inline constexpr double kWattsPerHp = 745.6998715822702;  // mechanical horsepower
+inline constexpr double kStandardGravity_mps2 = 9.80665;  // exact (CGPM 1901)
 
 constexpr double deg_to_rad(double d) noexcept { return d * kRadPerDeg; }
 constexpr double rad_to_deg(double r) noexcept { return r * kDegPerRad; }

@@ -51,21 +51,21 @@ double stiffness_from_static(double static_load_N, double static_deflection_m) n
 // One gear leg, validated once (config/contact_config.cpp reads it).
 struct LegParams {
   std::string name;
-  Vec3 position_body_m = Vec3::Zero();    // tyre contact point at full extension, body FRD from the CG
-  double stiffness_N_per_m1p5 = 0.0;      // K in F = K delta^1.5
-  double static_load_N = 0.0;             // share of the design weight (sets K and the bristle damping)
-  double restitution = 0.5;               // c_r, (0, 1]
+  Vec3 position_body_m = Vec3::Zero();  // tyre contact point at full extension, body FRD from the CG
+  double stiffness_N_per_m1p5 = 0.0;    // K in F = K delta^1.5
+  double static_load_N = 0.0;           // share of the design weight (sets K and the bristle damping)
+  double restitution = 0.5;             // c_r, (0, 1]
   Hysteresis hysteresis = Hysteresis::kFlores;
-  double rolling_friction = 0.02;         // along the wheel, brake released (rolling resistance)
-  double braked_friction = 0.5;           // along the wheel, brake applied
-  double side_friction = 0.5;             // across the wheel (tyre side force limit)
+  double rolling_friction = 0.02;  // along the wheel, brake released (rolling resistance)
+  double braked_friction = 0.5;    // along the wheel, brake applied
+  double side_friction = 0.5;      // across the wheel (tyre side force limit)
   bool has_brake = false;
-  double wheel_heading_rad = 0.0;         // rolling direction in the body x-y plane, from +x towards +y
+  double wheel_heading_rad = 0.0;               // rolling direction in the body x-y plane, from +x towards +y
   double tangential_stiffness_N_per_m = 2.0e5;  // bristle (tyre) stiffness in the deck plane
   double tangential_damping_Ns_per_m = 0.0;     // bristle damping
-  double impact_speed_floor_mps = 0.2;    // lower bound of delta_dot_minus (slow or resting contacts)
-  double max_entry_depth_m = 0.1;         // a contact can only begin this close under the surface
-  double initial_recovery_mps = 0.1;      // rate at which an initial excess penetration is removed
+  double impact_speed_floor_mps = 0.2;          // lower bound of delta_dot_minus (slow or resting contacts)
+  double max_entry_depth_m = 0.1;               // a contact can only begin this close under the surface
+  double initial_recovery_mps = 0.1;            // rate at which an initial excess penetration is removed
 
   double hysteresis_factor() const noexcept;
   double static_deflection_m() const noexcept;
@@ -82,12 +82,12 @@ struct Surface {
 struct LegContactState {
   SurfaceKind on = SurfaceKind::kNone;  // surface of the current contact event
   bool slipping = false;
-  double impact_speed_mps = 0.0;         // delta_dot_minus used by the law (floored)
+  double impact_speed_mps = 0.0;                // delta_dot_minus used by the law (floored)
   double touchdown_normal_speed_mps = 0.0;      // raw approach speed at the start of the event
   double touchdown_tangential_speed_mps = 0.0;  // in-plane speed at the start of the event
-  double bristle_roll_m = 0.0;           // bristle deflection along the wheel
-  double bristle_side_m = 0.0;           // across the wheel
-  double penetration_offset_m = 0.0;     // initial excess penetration still being recovered
+  double bristle_roll_m = 0.0;                  // bristle deflection along the wheel
+  double bristle_side_m = 0.0;                  // across the wheel
+  double penetration_offset_m = 0.0;            // initial excess penetration still being recovered
 };
 
 struct ContactState {
@@ -99,11 +99,11 @@ static_assert(std::is_trivially_copyable_v<ContactState>);
 
 enum class ContactStatus : std::uint8_t {
   kOk = 0,
-  kNonFiniteBody,      // body position, velocity, attitude or rate not finite (or zero quaternion)
-  kNonFiniteDeck,      // deck pose, velocity, acceleration, rate or extent not finite
-  kNonFiniteSurface,   // surface height not finite
-  kBadStep,            // dt not finite or not in (0, 1] s
-  kDiverged,           // a force came out non-finite (state left as before the call)
+  kNonFiniteBody,     // body position, velocity, attitude or rate not finite (or zero quaternion)
+  kNonFiniteDeck,     // deck pose, velocity, acceleration, rate or extent not finite
+  kNonFiniteSurface,  // surface height not finite
+  kBadStep,           // dt not finite or not in (0, 1] s
+  kDiverged,          // a force came out non-finite (state left as before the call)
 };
 const char* to_string(ContactStatus s) noexcept;
 
@@ -114,9 +114,9 @@ struct LegResult {
   double penetration_rate_mps = 0.0;  // d(penetration)/dt at the end of the step
   double tangential_speed_mps = 0.0;  // in-plane slip speed at the end of the step
   SurfaceKind on = SurfaceKind::kNone;
-  bool in_contact = false;            // at the end of the step
-  bool touchdown = false;             // a contact event started during this step
-  bool slipping = false;              // friction at its limit at the end of the step
+  bool in_contact = false;                      // at the end of the step
+  bool touchdown = false;                       // a contact event started during this step
+  bool slipping = false;                        // friction at its limit at the end of the step
   double touchdown_normal_speed_mps = 0.0;      // valid while in contact: approach speed of this event
   double touchdown_tangential_speed_mps = 0.0;  // valid while in contact
 };

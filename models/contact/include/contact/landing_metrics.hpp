@@ -13,10 +13,10 @@ namespace hsim::contact {
 
 struct LegTouchdown {
   bool touched = false;
-  double time_s = 0.0;                 // first contact of this leg
-  double sink_speed_mps = 0.0;         // approach speed along the surface normal (deck-relative)
-  double horizontal_speed_mps = 0.0;   // in-plane speed relative to the surface at touchdown
-  double peak_normal_load_N = 0.0;     // over the whole run after touchdown
+  double time_s = 0.0;                // first contact of this leg
+  double sink_speed_mps = 0.0;        // approach speed along the surface normal (deck-relative)
+  double horizontal_speed_mps = 0.0;  // in-plane speed relative to the surface at touchdown
+  double peak_normal_load_N = 0.0;    // over the whole run after touchdown
 };
 
 struct LandingMetrics {
@@ -33,17 +33,20 @@ struct LandingMetrics {
   double roll_rel_deck_rad = 0.0;
   double pitch_rel_deck_rad = 0.0;
   double yaw_rel_deck_rad = 0.0;
-  double peak_leg_load_N = 0.0;    // max over legs
-  std::size_t bounces = 0;         // times every leg left contact after touchdown
-  bool ditched = false;            // a leg touched the sea
-  bool stayed_on_deck = false;     // touched the deck first, never the land/sea afterwards, and never
-                                   // airborne with the CG outside the deck rectangle
+  double peak_leg_load_N = 0.0;  // max over legs
+  std::size_t bounces = 0;       // times every leg left contact after touchdown
+  bool ditched = false;          // a leg touched the sea
+  bool stayed_on_deck = false;   // touched the deck first, never the land/sea afterwards, and never
+                                 // airborne with the CG outside the deck rectangle
 };
 static_assert(std::is_trivially_copyable_v<LandingMetrics>);
 
 class LandingTracker {
  public:
-  void reset() noexcept { m_ = LandingMetrics{}; airborne_ = true; }
+  void reset() noexcept {
+    m_ = LandingMetrics{};
+    airborne_ = true;
+  }
   // time_s: the start of the step the result belongs to.
   void update(double time_s, const ContactResult& result, const common::BodyKinematics& body,
               const common::DeckState& deck) noexcept;

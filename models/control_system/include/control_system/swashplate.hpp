@@ -51,8 +51,8 @@ class Swashplate {
 
  private:
   SwashplateParams p_;
-  Eigen::Matrix3d to_h_;    // (c0, c1, c2) -> h
-  Eigen::Matrix3d to_c_;    // its inverse
+  Eigen::Matrix3d to_h_;  // (c0, c1, c2) -> h
+  Eigen::Matrix3d to_c_;  // its inverse
   double cos_g_ = 1.0, sin_g_ = 0.0;
 };
 

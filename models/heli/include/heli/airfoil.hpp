@@ -30,7 +30,8 @@ extern const Naca0012Table kNaca0012;
 #if defined(__GNUC__)
 [[gnu::always_inline]]
 #endif
-inline SectionCoefficients naca0012(double alpha_rad) noexcept {
+inline SectionCoefficients
+naca0012(double alpha_rad) noexcept {
   using T = detail::Naca0012Table;
   constexpr double kPi = std::numbers::pi;
   double a = alpha_rad;

@@ -13,18 +13,18 @@ namespace hsim::heli {
 // What the airframe needs of the main rotor at one evaluation (rotor
 // computation frame: counter-clockwise, z down along the shaft).
 struct RotorWake {
-  double inflow = 0.0;            // Pitt-Peters uniform inflow lambda0 (/ Omega R)
-  double inflow_at_disc = 0.0;    // lambda0 with ground effect (the induced velocity is this times Omega R)
-  double advance_ratio = 0.0;     // mu
-  double climb_inflow = 0.0;      // mu_z: the hub's velocity along the shaft (/ Omega R), down positive
-  double tip_speed_mps = 1.0;     // Omega R
+  double inflow = 0.0;          // Pitt-Peters uniform inflow lambda0 (/ Omega R)
+  double inflow_at_disc = 0.0;  // lambda0 with ground effect (the induced velocity is this times Omega R)
+  double advance_ratio = 0.0;   // mu
+  double climb_inflow = 0.0;    // mu_z: the hub's velocity along the shaft (/ Omega R), down positive
+  double tip_speed_mps = 1.0;   // Omega R
   Vec3 hub_velocity_rotor_mps = Vec3::Zero();  // the hub through the air
   Vec3 blade_force_rotor_N = Vec3::Zero();     // the blades' aerodynamic force (the wake runs against it)
   double thrust_N = 0.0;
 };
 
 struct AirframeInput {
-  Vec3 v_air_body_mps = Vec3::Zero();    // the CG relative to the hub's air
+  Vec3 v_air_body_mps = Vec3::Zero();  // the CG relative to the hub's air
   Vec3 omega_body_radps = Vec3::Zero();
   double density_kgpm3 = 0.0;
   // Each part's own air less the hub's (an air field; zero in a uniform wind), body axes.

@@ -33,12 +33,12 @@ struct BodyMotion {
 // do not depend on the unknowns y (specific: gravity removed).
 struct RotorKinematics {
   double sgn = 1.0, big_omega = 0.0, omega_r = 1.0;  // rotation sense, Omega, Omega R (at least 1 m/s)
-  Vec3 up = Vec3::Zero(), w_h = Vec3::Zero();         // the shaft's up, the body's rate in the rotor frame
+  Vec3 up = Vec3::Zero(), w_h = Vec3::Zero();        // the shaft's up, the body's rate in the rotor frame
   Vec3 a_hub0 = Vec3::Zero(), v_hub = Vec3::Zero(), w_tot = Vec3::Zero(), alpha_tot0 = Vec3::Zero();
   double mu_x = 0.0, mu_y = 0.0, mu = 0.0, mu_z = 0.0;  // in-plane (downstream) and normal air, / Omega R
-  double lam0 = 0.0, lam_s = 0.0, lam_c = 0.0;        // Pitt-Peters states
-  double lam0_eff = 0.0;    // lambda0 with ground effect
-  double lam0_blade = 0.0;  // what the blade elements see (times the induced power factor)
+  double lam0 = 0.0, lam_s = 0.0, lam_c = 0.0;          // Pitt-Peters states
+  double lam0_eff = 0.0;                                // lambda0 with ground effect
+  double lam0_blade = 0.0;                              // what the blade elements see (times the induced power factor)
 };
 
 // The air at every blade element (an air field), read at a step's first
@@ -52,9 +52,9 @@ struct ElementAir {
 
 struct RotorAir {
   const common::AirField* field = nullptr;
-  Vec3 hub_ned_m = Vec3::Zero();     // where the hub is
+  Vec3 hub_ned_m = Vec3::Zero();        // where the hub is
   Vec3 hub_air_ned_mps = Vec3::Zero();  // the air there (the rotor's freestream)
-  bool sample = false;               // read the field now (the step's first evaluation) into `held`
+  bool sample = false;                  // read the field now (the step's first evaluation) into `held`
   ElementAir* held = nullptr;
 };
 
@@ -71,7 +71,7 @@ struct RotorLoads {
   std::array<double, kMaxBlades> ddbeta0{}, ddzeta0{};
   std::array<RotorRow, kMaxBlades> g_beta, g_zeta;
   double thrust = 0.0, torque_aero = 0.0, mom_s = 0.0, mom_c = 0.0;  // along up; first sine/cosine moments; drag torque
-  Vec3 f_aero = Vec3::Zero();  // the blades' aerodynamic force, rotor frame (its direction: the wake's axis)
+  Vec3 f_aero = Vec3::Zero();           // the blades' aerodynamic force, rotor frame (its direction: the wake's axis)
   std::array<double, 3> inflow_rate{};  // d/dt of the Pitt-Peters states
 };
 

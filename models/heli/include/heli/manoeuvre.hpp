@@ -21,10 +21,10 @@ BladeAngles blade_angles_from_trim(const Rigging& rig, const TrimResult& trim, c
 
 struct DoubletSpec {
   Axis axis = Axis::longitudinal;
-  double amplitude = 0.1;   // inceptor units: fraction of full travel (cyclic/pedal -1..1, collective 0..1)
-  double width_s = 1.0;     // each half of the doublet
-  double start_s = 1.0;     // hold the trim this long first
-  double duration_s = 10.0; // total record length
+  double amplitude = 0.1;    // inceptor units: fraction of full travel (cyclic/pedal -1..1, collective 0..1)
+  double width_s = 1.0;      // each half of the doublet
+  double start_s = 1.0;      // hold the trim this long first
+  double duration_s = 10.0;  // total record length
   // The first half moves the inceptor in its positive sense (forward, right,
   // up, right pedal), the second half the other way, then back to trim.
 };
@@ -32,8 +32,8 @@ struct DoubletSpec {
 struct Sample {
   double time_s = 0.0;
   double roll_rad = 0.0, pitch_rad = 0.0, yaw_rad = 0.0;
-  Vec3 rates_body_radps = Vec3::Zero();     // p, q, r
-  Vec3 velocity_body_mps = Vec3::Zero();    // u, v, w
+  Vec3 rates_body_radps = Vec3::Zero();   // p, q, r
+  Vec3 velocity_body_mps = Vec3::Zero();  // u, v, w
   double airspeed_mps = 0.0;
   double climb_mps = 0.0;
   PilotControls pilot;

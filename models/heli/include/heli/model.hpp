@@ -32,26 +32,26 @@ struct State {
 };
 
 struct Environment {
-  Vec3 wind_ned_mps = Vec3::Zero();   // steady wind (air velocity), world
-  Vec3 gust_ned_mps = Vec3::Zero();   // gust added to the wind
+  Vec3 wind_ned_mps = Vec3::Zero();     // steady wind (air velocity), world
+  Vec3 gust_ned_mps = Vec3::Zero();     // gust added to the wind
   double height_above_surface_m = 1e9;  // rotor hub above the surface below it (sea or deck), for ground effect
-  double altitude_m = 0.0;            // for the ISA (pass -position_ned_m.z() over the sea)
-  double delta_temperature_K = 0.0;   // ISA + dT
+  double altitude_m = 0.0;              // for the ISA (pass -position_ned_m.z() over the sea)
+  double delta_temperature_K = 0.0;     // ISA + dT
   // A wind that varies in space (a ship's airwake, turbulence): when set, the
   // air velocity at the rotor hub, each blade element, the tail rotor, the
   // stabilizers and the fuselage's reference point comes from it (asked once
   // per step, at those parts' positions at its start, and held over the
-  // step's four evaluations), and wind_ned_mps and gust_ned_mps are not used. The hub's air is the rotor's freestream (its
-  // advance ratio and inflow) and the airspeed in Outputs; each part feels
-  // its own air's difference from it. Null: the uniform wind above.
+  // step's four evaluations), and wind_ned_mps and gust_ned_mps are not used. The hub's air is the rotor's freestream
+  // (its advance ratio and inflow) and the airspeed in Outputs; each part feels its own air's difference from it. Null:
+  // the uniform wind above.
   const common::AirField* air_field = nullptr;
 };
 
 struct Inputs {
   BladeAngles controls;
   Environment env;
-  Vec3 external_force_body_N = Vec3::Zero();   // contact and other loads, applied at the CG
-  Vec3 external_moment_body_Nm = Vec3::Zero(); // about the CG
+  Vec3 external_force_body_N = Vec3::Zero();    // contact and other loads, applied at the CG
+  Vec3 external_moment_body_Nm = Vec3::Zero();  // about the CG
   // Failures (an instructor's): bit i = engine i+1 gives no torque (it runs
   // down with its time constant, the others share the governor's demand up to
   // their maximum); the tail-rotor drive: no tail-rotor thrust or torque.
@@ -60,27 +60,27 @@ struct Inputs {
 };
 
 struct Outputs {
-  double thrust_N = 0.0;                 // main rotor, aerodynamic, along the shaft (up)
-  double main_rotor_torque_Nm = 0.0;     // aerodynamic torque (drag) about the shaft
+  double thrust_N = 0.0;              // main rotor, aerodynamic, along the shaft (up)
+  double main_rotor_torque_Nm = 0.0;  // aerodynamic torque (drag) about the shaft
   double main_rotor_power_W = 0.0;
   double tail_rotor_thrust_N = 0.0;
   double tail_rotor_torque_Nm = 0.0;
   double tail_rotor_power_W = 0.0;
-  double total_shaft_power_W = 0.0;      // main + tail rotor demand
-  double engine_power_W = 0.0;           // delivered by the engines
+  double total_shaft_power_W = 0.0;  // main + tail rotor demand
+  double engine_power_W = 0.0;       // delivered by the engines
   double governor_torque_command_Nm = 0.0;
-  double inflow_ratio = 0.0;             // uniform induced inflow lambda0 (ground effect applied), / Omega R
-  double coning_rad = 0.0;               // mean flap
+  double inflow_ratio = 0.0;                    // uniform induced inflow lambda0 (ground effect applied), / Omega R
+  double coning_rad = 0.0;                      // mean flap
   double flap_1c_rad = 0.0, flap_1s_rad = 0.0;  // first flap harmonics (rotor azimuth convention)
   std::array<double, kMaxBlades> flap_rad{};
   std::array<double, kMaxBlades> lag_rad{};
   double azimuth_rad = 0.0;
   double rotor_speed_radps = 0.0;
-  double airspeed_mps = 0.0;             // true airspeed of the CG
-  double angle_of_attack_rad = 0.0;      // atan2(w, u), air-relative body velocity
-  double sideslip_rad = 0.0;             // asin(v / V)
+  double airspeed_mps = 0.0;                     // true airspeed of the CG
+  double angle_of_attack_rad = 0.0;              // atan2(w, u), air-relative body velocity
+  double sideslip_rad = 0.0;                     // asin(v / V)
   Vec3 specific_force_body_mps2 = Vec3::Zero();  // what an accelerometer at the CG reads
-  Vec3 accel_body_mps2 = Vec3::Zero();   // inertial acceleration of the CG, body axes
+  Vec3 accel_body_mps2 = Vec3::Zero();           // inertial acceleration of the CG, body axes
   Vec3 alpha_body_radps2 = Vec3::Zero();
   double rotor_accel_radps2 = 0.0;
   double air_density_kgpm3 = 0.0;
@@ -107,11 +107,11 @@ enum class Status : std::uint8_t {
   nan_rotor_speed,
   nan_tail_inflow,
   nan_engine,
-  diverged_body_rate,     // |omega| above 10 rad/s
-  diverged_body_velocity, // |v| above 300 m/s
-  diverged_blade_flap,    // |beta| above 60 deg
-  diverged_blade_lag,     // |zeta| above 60 deg
-  diverged_rotor_speed,   // Omega outside (0.2, 2) Omega_nominal
+  diverged_body_rate,      // |omega| above 10 rad/s
+  diverged_body_velocity,  // |v| above 300 m/s
+  diverged_blade_flap,     // |beta| above 60 deg
+  diverged_blade_lag,      // |zeta| above 60 deg
+  diverged_rotor_speed,    // Omega outside (0.2, 2) Omega_nominal
 };
 const char* to_string(Status s) noexcept;
 
@@ -169,8 +169,9 @@ class Model {
                               const TailRotorLoads& tr, const AirframeLoads& af, const EngineOutput& en,
                               Derivative& d) const noexcept;
   void body_derivatives(const State& x, const Eval& ev, const Accelerations& acc, Derivative& d) const noexcept;
-  void fill_outputs(const State& x, const Eval& ev, const RotorLoads& rl, const TailRotorLoads& tr, const AirframeLoads& af,
-                    const EngineOutput& en, const Accelerations& acc, Outputs& out) const noexcept;
+  void fill_outputs(const State& x, const Eval& ev, const RotorLoads& rl, const TailRotorLoads& tr,
+                    const AirframeLoads& af, const EngineOutput& en, const Accelerations& acc,
+                    Outputs& out) const noexcept;
   Status integrate(State& state, const Inputs& in, double dt, bool captive, Outputs* out) const noexcept;
 
   Params p_;
@@ -178,7 +179,7 @@ class Model {
   TailRotorModel tail_rotor_;
   AirframeModel airframe_;
   double fus_mass_kg_ = 0.0;
-  Vec3 fus_cg_body_m_ = Vec3::Zero();      // fuselage (non-blade) CG relative to the aircraft CG
+  Vec3 fus_cg_body_m_ = Vec3::Zero();  // fuselage (non-blade) CG relative to the aircraft CG
   Eigen::Matrix<double, 6, 6> mass_matrix_ = Eigen::Matrix<double, 6, 6>::Identity();  // fuselage about the CG
   Eigen::Matrix3d fus_inertia_kgm2_ = Eigen::Matrix3d::Identity();
 };

@@ -47,14 +47,14 @@ struct BladeAngles {
 // Linear maps from normalised inceptors to blade angles: each axis is given
 // by the blade angle at its two ends.
 struct Rigging {
-  double collective_low_rad = 0.0;     // theta0 at collective 0
-  double collective_high_rad = 0.0;    // theta0 at collective 1
-  double long_cyclic_aft_rad = 0.0;    // theta1s at long_cyclic -1 (full aft)
-  double long_cyclic_fwd_rad = 0.0;    // theta1s at long_cyclic +1 (full forward)
-  double lat_cyclic_left_rad = 0.0;    // theta1c at lat_cyclic -1 (full left)
-  double lat_cyclic_right_rad = 0.0;   // theta1c at lat_cyclic +1 (full right)
-  double pedal_left_rad = 0.0;         // tail collective at pedal -1
-  double pedal_right_rad = 0.0;        // tail collective at pedal +1
+  double collective_low_rad = 0.0;    // theta0 at collective 0
+  double collective_high_rad = 0.0;   // theta0 at collective 1
+  double long_cyclic_aft_rad = 0.0;   // theta1s at long_cyclic -1 (full aft)
+  double long_cyclic_fwd_rad = 0.0;   // theta1s at long_cyclic +1 (full forward)
+  double lat_cyclic_left_rad = 0.0;   // theta1c at lat_cyclic -1 (full left)
+  double lat_cyclic_right_rad = 0.0;  // theta1c at lat_cyclic +1 (full right)
+  double pedal_left_rad = 0.0;        // tail collective at pedal -1
+  double pedal_right_rad = 0.0;       // tail collective at pedal +1
 };
 
 // Blade angles for inceptor positions (inputs are clamped to their ranges).
@@ -63,9 +63,9 @@ BladeAngles blade_angles(const Rigging& rig, const PilotControls& pilot) noexcep
 PilotControls pilot_controls(const Rigging& rig, const BladeAngles& angles) noexcept;
 
 struct Fuselage {
-  double mass_kg = 0.0;                    // whole aircraft, rotor blades included
+  double mass_kg = 0.0;                                   // whole aircraft, rotor blades included
   double ixx_kgm2 = 0.0, iyy_kgm2 = 0.0, izz_kgm2 = 0.0;  // about the CG, body axes, whole aircraft
-  double ixz_kgm2 = 0.0;                   // product of inertia, I_xz = sum m x z (positive: nose-down principal axis)
+  double ixz_kgm2 = 0.0;  // product of inertia, I_xz = sum m x z (positive: nose-down principal axis)
   // Drag areas D/q (m^2) for flow along body x, y and z; the force on the
   // fuselage is F = -q_dyn_vector * f at aero_reference_body_m.
   double drag_area_x_m2 = 0.0, drag_area_y_m2 = 0.0, drag_area_z_m2 = 0.0;
@@ -79,28 +79,28 @@ struct MainRotor {
   int blade_count = 0;
   double radius_m = 0.0;
   double chord_m = 0.0;
-  double root_cutout_m = 0.0;         // aerodynamic root: no lift inboard of this radius
-  double hinge_offset_m = 0.0;        // coincident flap/lag (spherical) hinge, from the shaft
-  double twist_rad = 0.0;             // linear twist, tip minus centre (theta(r) = theta_75 + tw (r/R - 0.75))
+  double root_cutout_m = 0.0;   // aerodynamic root: no lift inboard of this radius
+  double hinge_offset_m = 0.0;  // coincident flap/lag (spherical) hinge, from the shaft
+  double twist_rad = 0.0;       // linear twist, tip minus centre (theta(r) = theta_75 + tw (r/R - 0.75))
   double omega_nominal_radps = 0.0;
-  int rotation = 1;                   // +1 counter-clockwise seen from above, -1 clockwise
-  double shaft_tilt_fwd_rad = 0.0;    // shaft tilted forward (thrust vector tilts forward)
+  int rotation = 1;                 // +1 counter-clockwise seen from above, -1 clockwise
+  double shaft_tilt_fwd_rad = 0.0;  // shaft tilted forward (thrust vector tilts forward)
   Vec3 hub_position_body_m = Vec3::Zero();
-  int stations = 4;                   // blade-element stations per blade (equal span)
-  double tip_loss_factor = 0.97;      // B: no lift outboard of B R (Wheatley / Bailey tip loss)
-  double drag_increment = 0.0;        // added to the section drag coefficient (roughness, compressibility)
+  int stations = 4;               // blade-element stations per blade (equal span)
+  double tip_loss_factor = 0.97;  // B: no lift outboard of B R (Wheatley / Bailey tip loss)
+  double drag_increment = 0.0;    // added to the section drag coefficient (roughness, compressibility)
   // Induced power factor kappa: the blade elements see kappa times the
   // Pitt-Peters uniform inflow, for the radial non-uniformity that a 3-state
   // model cannot represent (1 = none; 1.1-1.2 typical, Johnson 1980).
   double induced_power_factor = 1.0;
   double blade_mass_kg = 0.0;
-  double blade_first_moment_kgm = 0.0;  // about the hinge; uniform blade: m (R - e) / 2
-  double blade_flap_inertia_kgm2 = 0.0; // about the hinge; uniform blade: m (R - e)^2 / 3
+  double blade_first_moment_kgm = 0.0;   // about the hinge; uniform blade: m (R - e) / 2
+  double blade_flap_inertia_kgm2 = 0.0;  // about the hinge; uniform blade: m (R - e)^2 / 3
   double flap_spring_Nmprad = 0.0;
   double lag_spring_Nmprad = 0.0;
   double lag_damper_Nmsprad = 0.0;
-  double delta3_rad = 0.0;            // pitch-flap coupling: theta -= tan(delta3) beta
-  double drivetrain_inertia_kgm2 = 0.0; // hub, transmission and engines referred to the rotor (blades excluded)
+  double delta3_rad = 0.0;               // pitch-flap coupling: theta -= tan(delta3) beta
+  double drivetrain_inertia_kgm2 = 0.0;  // hub, transmission and engines referred to the rotor (blades excluded)
   bool ground_effect = true;
 };
 
@@ -111,11 +111,11 @@ struct TailRotor {
   double twist_rad = 0.0;
   double tip_loss_factor = 0.97;
   double profile_drag_coefficient = 0.01;
-  double speed_ratio = 0.0;           // tail-rotor speed / main-rotor speed
+  double speed_ratio = 0.0;  // tail-rotor speed / main-rotor speed
   Vec3 position_body_m = Vec3::Zero();
-  double cant_rad = 0.0;              // thrust axis tilted up from the lateral axis
+  double cant_rad = 0.0;  // thrust axis tilted up from the lateral axis
   double inflow_time_constant_s = 0.05;
-  int blade_count = 4;                // drawn by a viewer; the model is a disc (momentum theory)
+  int blade_count = 4;  // drawn by a viewer; the model is a disc (momentum theory)
 };
 
 struct Surface {
@@ -131,10 +131,10 @@ struct Surface {
 
 struct Engines {
   int count = 0;
-  double max_power_W = 0.0;        // per engine, at the output shaft
-  double time_constant_s = 0.0;    // first-order torque lag
-  double governor_kp_Nmsprad = 0.0;    // total torque per rad/s of rotor-speed error
-  double governor_ki_Nmprad = 0.0;     // total torque per rad of integrated error
+  double max_power_W = 0.0;          // per engine, at the output shaft
+  double time_constant_s = 0.0;      // first-order torque lag
+  double governor_kp_Nmsprad = 0.0;  // total torque per rad/s of rotor-speed error
+  double governor_ki_Nmprad = 0.0;   // total torque per rad of integrated error
 };
 
 struct GearPoint {

@@ -11,16 +11,16 @@ namespace hsim::heli {
 struct TailRotorInput {
   Vec3 velocity_through_air_body_mps = Vec3::Zero();  // the tail rotor's hub relative to its own air, body axes
   double main_rotor_speed_radps = 0.0;
-  double inflow = 0.0;                                 // the lagged induced inflow nu (/ Omega_tr R_tr)
-  double collective_rad = 0.0;                         // positive: more anti-torque thrust
+  double inflow = 0.0;          // the lagged induced inflow nu (/ Omega_tr R_tr)
+  double collective_rad = 0.0;  // positive: more anti-torque thrust
   double density_kgpm3 = 0.0;
-  bool drive_failed = false;                           // the shaft is broken: no thrust, no torque
+  bool drive_failed = false;  // the shaft is broken: no thrust, no torque
 };
 
 struct TailRotorLoads {
   Vec3 force_body_N = Vec3::Zero();
   double thrust_N = 0.0, torque_Nm = 0.0, power_W = 0.0;  // torque about the tail rotor's own shaft
-  double inflow_rate = 0.0;                                // d nu / dt
+  double inflow_rate = 0.0;                               // d nu / dt
 };
 
 class TailRotorModel {

@@ -32,8 +32,8 @@ struct AttitudeMetrics {
   // to the two-point figure where the phase is linear there, and the one
   // to use where a rotor mode bends it (the two points then see the bend).
   double phase_delay_fit_s = 0.0;
-  double phase_fit_r2 = 0.0;  // how straight the phase is there (1: a line)
-  double coherence_at_w180 = 0.0;    // the estimate's coherence where it matters
+  double phase_fit_r2 = 0.0;       // how straight the phase is there (1: a line)
+  double coherence_at_w180 = 0.0;  // the estimate's coherence where it matters
   double coherence_at_bandwidth = 0.0;
 };
 

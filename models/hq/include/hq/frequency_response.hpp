@@ -18,9 +18,9 @@ namespace hsim::hq {
 struct FrfOptions {
   double w_min_radps = 0.1;
   double w_max_radps = 20.0;
-  std::size_t points = 120;                              // log-spaced
+  std::size_t points = 120;                                    // log-spaced
   std::vector<double> windows_s{60.0, 40.0, 20.0, 10.0, 5.0};  // only those that fit the record
-  double overlap = 0.75;                                 // of a window
+  double overlap = 0.75;                                       // of a window
   // A Hann window is used at w only if it holds this many periods (fewer,
   // and its main lobe, 4 pi / T wide, leaks the neighbouring and the
   // negative frequencies into the estimate: 2 periods gave 1.5 dB and 10 deg
@@ -32,10 +32,10 @@ struct FrfOptions {
 
 struct FrequencyResponse {
   std::vector<double> w_radps;
-  std::vector<double> gain_db;      // 20 log10 |H|
-  std::vector<double> phase_deg;    // unwrapped from the lowest frequency, starting within (-270, 90]
-  std::vector<double> coherence;    // gamma^2 in [0, 1]
-  std::vector<double> window_s;     // the window each point came from
+  std::vector<double> gain_db;    // 20 log10 |H|
+  std::vector<double> phase_deg;  // unwrapped from the lowest frequency, starting within (-270, 90]
+  std::vector<double> coherence;  // gamma^2 in [0, 1]
+  std::vector<double> window_s;   // the window each point came from
   // Linear interpolation in log w; NaN outside the range.
   double gain_db_at(double w) const noexcept;
   double phase_deg_at(double w) const noexcept;

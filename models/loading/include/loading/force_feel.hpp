@@ -29,24 +29,24 @@ namespace hsim::loading {
 
 struct Detent {
   double position_m = 0.0;
-  double force_N = 0.0;   // peak holding force
-  double width_m = 0.0;   // half-width of the detent
+  double force_N = 0.0;  // peak holding force
+  double width_m = 0.0;  // half-width of the detent
 };
 
 struct AxisParams {
   std::string name = "axis";
-  double min_m = -0.1;                 // travel (hard end stops)
+  double min_m = -0.1;  // travel (hard end stops)
   double max_m = 0.1;
-  double gradient_N_per_m = 200.0;     // spring gradient about the trim point
+  double gradient_N_per_m = 200.0;  // spring gradient about the trim point
   double breakout_N = 5.0;
-  double breakout_width_m = 0.001;     // half-width of the breakout ramp
-  double friction_N = 2.0;             // Coulomb
+  double breakout_width_m = 0.001;  // half-width of the breakout ramp
+  double friction_N = 2.0;          // Coulomb
   double damping_Ns_per_m = 20.0;
-  double mass_kg = 1.0;                // effective moving mass at the grip
-  double soft_stop_margin_m = 0.01;    // soft stop starts this far inside each end
+  double mass_kg = 1.0;              // effective moving mass at the grip
+  double soft_stop_margin_m = 0.01;  // soft stop starts this far inside each end
   double soft_stop_gradient_N_per_m = 20000.0;
-  double trim_rate_mps = 0.01;         // beep-trim rate
-  double afcs_trim_limit_mps = 0.05;   // fastest AFCS back-drive
+  double trim_rate_mps = 0.01;        // beep-trim rate
+  double afcs_trim_limit_mps = 0.05;  // fastest AFCS back-drive
   std::array<Detent, 4> detents{};
   std::size_t detent_count = 0;
 };
@@ -54,24 +54,24 @@ struct AxisParams {
 common::Validation validate(const AxisParams& p);
 
 struct AxisInput {
-  double pilot_force_N = 0.0;          // measured grip force (positive pushes +x)
-  double extra_force_N = 0.0;          // force the loader adds on top of the feel (shaker, g-loading)
-  bool trim_release = false;           // force-trim release held
-  int beep = 0;                        // -1, 0, +1
-  double afcs_trim_rate_mps = 0.0;     // parallel-trim actuator rate command
+  double pilot_force_N = 0.0;       // measured grip force (positive pushes +x)
+  double extra_force_N = 0.0;       // force the loader adds on top of the feel (shaker, g-loading)
+  bool trim_release = false;        // force-trim release held
+  int beep = 0;                     // -1, 0, +1
+  double afcs_trim_rate_mps = 0.0;  // parallel-trim actuator rate command
   bool afcs_trim_position_valid = false;
-  double afcs_trim_position_m = 0.0;   // or a position command (rate-limited)
-  bool passive = false;                // link lost, passive: spring and trim frozen at zero gradient
+  double afcs_trim_position_m = 0.0;  // or a position command (rate-limited)
+  bool passive = false;               // link lost, passive: spring and trim frozen at zero gradient
 };
 
 struct AxisOutput {
   double position_m = 0.0;
   double velocity_mps = 0.0;
-  double trim_m = 0.0;                 // current spring centre
-  double feel_force_N = 0.0;           // static + damping + friction force of the loader on the grip (opposing)
-  double static_force_N = 0.0;         // F_static(position)
-  bool stuck = false;                  // held by friction
-  bool at_stop = false;                // on a hard end stop
+  double trim_m = 0.0;          // current spring centre
+  double feel_force_N = 0.0;    // static + damping + friction force of the loader on the grip (opposing)
+  double static_force_N = 0.0;  // F_static(position)
+  bool stuck = false;           // held by friction
+  bool at_stop = false;         // on a hard end stop
 };
 
 class ForceFeelAxis {

@@ -39,7 +39,7 @@ struct CockpitInput {
 };
 
 struct SelectionParams {
-  bool autopilot = true;           // the automatic pilot flies at start
+  bool autopilot = true;             // the automatic pilot flies at start
   double takeover_threshold = 0.10;  // of an axis's travel; 0 = never
   double takeover_fade_s = 1.0;
   Stick travel{2.0, 2.0, 1.0, 2.0};  // max - min of each axis
@@ -93,8 +93,8 @@ class ControlSelector {
   Stick rest_{};
   Stick takeover_offset_{};
   Takeover takeover_{};
-  Stick last_{};                  // the stick of the last step
-  bool handing_back_ = false;     // the instructor engaged the automatic pilot again: fading into it
+  Stick last_{};               // the stick of the last step
+  bool handing_back_ = false;  // the instructor engaged the automatic pilot again: fading into it
   double back_time_s_ = 0.0;
   Stick back_offset_{};
 };

@@ -27,7 +27,7 @@ const char* to_string(MissionResult r) noexcept;
 
 struct MissionStatus {
   MissionResult result = MissionResult::kInProgress;
-  bool finished = false;               // the run can stop
+  bool finished = false;  // the run can stop
   double t_s = 0.0;
   contact::LandingMetrics landing{};
   bool all_wheels_down = false;
@@ -54,14 +54,14 @@ struct JudgeParams {
 
 // What one step did, as the judge needs it.
 struct StepFacts {
-  double t_s = 0.0;                       // the end of the step
+  double t_s = 0.0;  // the end of the step
   heli::Status heli_status = heli::Status::ok;
-  bool ditching = false;                  // the contact model's verdict
-  double down_m = 0.0;                    // the aircraft reference point's depth (NED z)
+  bool ditching = false;  // the contact model's verdict
+  double down_m = 0.0;    // the aircraft reference point's depth (NED z)
   int legs_on_deck = 0, legs_total = 0;
   double wheel_height_over_deck_m = 0.0;
-  double rel_x_m = 0.0, rel_y_m = 0.0;    // from the landing spot (ship heading axes)
-  bool autopilot_waves_off = false;       // the automatic pilot's phase is the wave-off
+  double rel_x_m = 0.0, rel_y_m = 0.0;  // from the landing spot (ship heading axes)
+  bool autopilot_waves_off = false;     // the automatic pilot's phase is the wave-off
   bool human_in_control = false;
 };
 
@@ -71,8 +71,8 @@ class MissionJudge {
 
   // `landing` from the contact::LandingTracker, `deck` from the deck monitor
   // of this step, `takeover` from the control selection.
-  const MissionStatus& step(const StepFacts& f, const contact::LandingMetrics& landing,
-                            const ship::MonitorOutput& deck, const Takeover& takeover) noexcept;
+  const MissionStatus& step(const StepFacts& f, const contact::LandingMetrics& landing, const ship::MonitorOutput& deck,
+                            const Takeover& takeover) noexcept;
   const MissionStatus& status() const noexcept { return m_; }
 
  private:

@@ -15,10 +15,10 @@
 namespace hsim::mission {
 
 struct ShipRelative {
-  frames::Vec3 rel_pos_m = frames::Vec3::Zero();        // CG - landing spot of the moving deck
-  frames::Vec3 rel_vel_mps = frames::Vec3::Zero();      // CG velocity - the deck's at the CG
-  double wheel_height_over_deck_m = 0.0;                // lowest wheel over the moving deck
-  frames::Vec3 mean_rel_pos_m = frames::Vec3::Zero();   // CG - spot of the calm-water ship
+  frames::Vec3 rel_pos_m = frames::Vec3::Zero();       // CG - landing spot of the moving deck
+  frames::Vec3 rel_vel_mps = frames::Vec3::Zero();     // CG velocity - the deck's at the CG
+  double wheel_height_over_deck_m = 0.0;               // lowest wheel over the moving deck
+  frames::Vec3 mean_rel_pos_m = frames::Vec3::Zero();  // CG - spot of the calm-water ship
   frames::Vec3 mean_rel_vel_mps = frames::Vec3::Zero();
   double wheel_height_over_mean_deck_m = 0.0;
 };

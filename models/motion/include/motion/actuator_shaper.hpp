@@ -17,7 +17,7 @@
 namespace hsim::motion {
 
 struct AxisLimits {
-  double lo = 0.0, hi = 0.0;      // position window
+  double lo = 0.0, hi = 0.0;  // position window
   double v_max = 0.0, a_max = 0.0;
 };
 

@@ -21,10 +21,18 @@ struct ContinuousSection {
 };
 
 // Building blocks (omega in rad/s).
-inline ContinuousSection highpass2(double omega, double zeta) noexcept { return {1.0, 0.0, 0.0, 1.0, 2.0 * zeta * omega, omega * omega}; }
-inline ContinuousSection lowpass2(double omega, double zeta) noexcept { return {0.0, 0.0, omega * omega, 1.0, 2.0 * zeta * omega, omega * omega}; }
-inline ContinuousSection resonant2(double omega, double zeta) noexcept { return {0.0, 0.0, 1.0, 1.0, 2.0 * zeta * omega, omega * omega}; }  // 1/(s^2+2 zeta omega s+omega^2)
-inline ContinuousSection bandpass2(double omega, double zeta) noexcept { return {0.0, 1.0, 0.0, 1.0, 2.0 * zeta * omega, omega * omega}; }  // s/(s^2+...)
+inline ContinuousSection highpass2(double omega, double zeta) noexcept {
+  return {1.0, 0.0, 0.0, 1.0, 2.0 * zeta * omega, omega * omega};
+}
+inline ContinuousSection lowpass2(double omega, double zeta) noexcept {
+  return {0.0, 0.0, omega * omega, 1.0, 2.0 * zeta * omega, omega * omega};
+}
+inline ContinuousSection resonant2(double omega, double zeta) noexcept {
+  return {0.0, 0.0, 1.0, 1.0, 2.0 * zeta * omega, omega * omega};
+}  // 1/(s^2+2 zeta omega s+omega^2)
+inline ContinuousSection bandpass2(double omega, double zeta) noexcept {
+  return {0.0, 1.0, 0.0, 1.0, 2.0 * zeta * omega, omega * omega};
+}  // s/(s^2+...)
 inline ContinuousSection highpass1(double omega) noexcept { return {0.0, 1.0, 0.0, 0.0, 1.0, omega}; }
 inline ContinuousSection lowpass1(double omega) noexcept { return {0.0, 0.0, omega, 0.0, 1.0, omega}; }
 inline ContinuousSection lag1(double omega) noexcept { return {0.0, 0.0, 1.0, 0.0, 1.0, omega}; }  // 1/(s+omega)
@@ -109,8 +117,10 @@ class Cascade {
 inline void DiscreteSection::design(double dt_s) noexcept {
   dt_ = dt_s;
   const double k = 2.0 / dt_s, k2 = k * k;
-  const double nb0 = c_.n2 * k2 + c_.n1 * k + c_.n0, nb1 = 2.0 * (c_.n0 - c_.n2 * k2), nb2 = c_.n2 * k2 - c_.n1 * k + c_.n0;
-  const double da0 = c_.d2 * k2 + c_.d1 * k + c_.d0, da1 = 2.0 * (c_.d0 - c_.d2 * k2), da2 = c_.d2 * k2 - c_.d1 * k + c_.d0;
+  const double nb0 = c_.n2 * k2 + c_.n1 * k + c_.n0, nb1 = 2.0 * (c_.n0 - c_.n2 * k2),
+               nb2 = c_.n2 * k2 - c_.n1 * k + c_.n0;
+  const double da0 = c_.d2 * k2 + c_.d1 * k + c_.d0, da1 = 2.0 * (c_.d0 - c_.d2 * k2),
+               da2 = c_.d2 * k2 - c_.d1 * k + c_.d0;
   b0_ = nb0 / da0;
   b1_ = nb1 / da0;
   b2_ = nb2 / da0;

@@ -25,18 +25,18 @@ enum class MotionStatus : std::uint8_t { kOk = 0, kNonFiniteInput = 1, kKinemati
 struct MotionOutput {
   SafetyState state = SafetyState::kOff;
   ParkReason park_reason = ParkReason::kNone;
-  bool output_enabled = false;          // false in Off: send nothing to the rig
-  Lengths length_m{};                   // shaped actuator commands (joint-to-joint)
+  bool output_enabled = false;  // false in Off: send nothing to the rig
+  Lengths length_m{};           // shaped actuator commands (joint-to-joint)
   Lengths velocity_mps{};
   Lengths accel_mps2{};
-  Lengths stroke_m{};                   // length - min_length (0 = fully retracted)
-  bool shaper_limited = false;          // a limit was binding this step
-  PlatformPose pose;                    // forward kinematics of length_m
-  PlatformPose cue_pose;                // washout pose before the actuator stage
-  HeadCue cue;                          // specific force and rate at the head
+  Lengths stroke_m{};           // length - min_length (0 = fully retracted)
+  bool shaper_limited = false;  // a limit was binding this step
+  PlatformPose pose;            // forward kinematics of length_m
+  PlatformPose cue_pose;        // washout pose before the actuator stage
+  HeadCue cue;                  // specific force and rate at the head
   WashoutOutput washout;
   MotionStatus status = MotionStatus::kOk;
-  const char* status_text = "ok";       // names the quantity on error (static storage)
+  const char* status_text = "ok";  // names the quantity on error (static storage)
 };
 
 class MotionSystem {

@@ -20,12 +20,12 @@ inline constexpr double kNoLimit = std::numeric_limits<double>::infinity();
 // order 3: that times s/(s + omega_b). The position is the double integral of
 // the filtered acceleration, realised directly as H(s)/s^2 (no drift).
 struct TranslationalChannel {
-  double scale = 1.0;                 // gain on the specific-force deviation
-  double limit_mps2 = kNoLimit;       // soft limit (tanh) of the scaled input
-  int order = 3;                      // 2 or 3
+  double scale = 1.0;            // gain on the specific-force deviation
+  double limit_mps2 = kNoLimit;  // soft limit (tanh) of the scaled input
+  int order = 3;                 // 2 or 3
   double omega_radps = 1.25;
   double zeta = 0.707;
-  double omega_b_radps = 0.125;       // first-order break (order 3 only)
+  double omega_b_radps = 0.125;  // first-order break (order 3 only)
 };
 
 // One rotational axis: angular rate in, platform angle out. order 1:
@@ -69,15 +69,15 @@ struct StewartGeometry {
   std::array<Vec3, 6> base_joint_m{};
   std::array<Vec3, 6> platform_joint_m{};
   double neutral_height_m = 0.5;
-  double min_length_m = 0.0;          // joint-to-joint length, fully retracted
-  double max_length_m = 0.0;          // fully extended
+  double min_length_m = 0.0;  // joint-to-joint length, fully retracted
+  double max_length_m = 0.0;  // fully extended
 };
 
 struct ActuatorLimits {
-  double margin_m = 0.005;            // commands stay this far inside the stroke
+  double margin_m = 0.005;  // commands stay this far inside the stroke
   double max_speed_mps = 0.3;
   double max_accel_mps2 = 4.0;
-  double park_offset_m = 0.005;       // park length = min_length + margin + park_offset
+  double park_offset_m = 0.005;  // park length = min_length + margin + park_offset
 };
 
 struct SafetyParams {

@@ -25,18 +25,18 @@ const char* to_string(ParkReason r) noexcept;
 
 // Operator and system requests for one step (level-triggered booleans).
 struct SafetyCommand {
-  bool power = false;    // Off -> Standby while true; false in Standby -> Off
-  bool engage = false;   // Standby -> Engaging
-  bool pause = false;    // park (back to Standby)
-  bool quit = false;     // park, then Off
-  bool fault = false;    // park, then latched Fault
-  bool reset = false;    // Fault -> Standby (only at park)
+  bool power = false;   // Off -> Standby while true; false in Standby -> Off
+  bool engage = false;  // Standby -> Engaging
+  bool pause = false;   // park (back to Standby)
+  bool quit = false;    // park, then Off
+  bool fault = false;   // park, then latched Fault
+  bool reset = false;   // Fault -> Standby (only at park)
 };
 
 struct SafetyInputs {
   SafetyCommand command;
-  bool fresh_state = false;     // a new vehicle state arrived this step
-  bool at_target = false;       // every actuator is at its profile target (from the drive)
+  bool fresh_state = false;  // a new vehicle state arrived this step
+  bool at_target = false;    // every actuator is at its profile target (from the drive)
 };
 
 class SafetyMachine {

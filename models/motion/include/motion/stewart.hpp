@@ -21,7 +21,7 @@ class StewartKinematics {
   struct ForwardResult {
     PlatformPose pose;
     int iterations = 0;
-    double residual_m = 0.0;   // max |l_i(pose) - l_i|
+    double residual_m = 0.0;  // max |l_i(pose) - l_i|
     bool converged = false;
   };
   // Starts from `guess` (the previous solution in a loop, neutral otherwise).

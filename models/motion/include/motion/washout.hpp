@@ -26,9 +26,9 @@ struct PlatformPose {
 };
 
 struct WashoutOutput {
-  PlatformPose pose;                    // soft-limited command pose
-  Vec3 accel_cue_mps2 = Vec3::Zero();   // high-passed translational acceleration (platform)
-  double tilt_roll_rad = 0.0;           // tilt-coordination part of the attitude
+  PlatformPose pose;                   // soft-limited command pose
+  Vec3 accel_cue_mps2 = Vec3::Zero();  // high-passed translational acceleration (platform)
+  double tilt_roll_rad = 0.0;          // tilt-coordination part of the attitude
   double tilt_pitch_rad = 0.0;
   double tilt_roll_rate_radps = 0.0;
   double tilt_pitch_rate_radps = 0.0;
@@ -58,9 +58,9 @@ class ClassicalWashout {
 
  private:
   WashoutParams p_;
-  std::array<Cascade<2>, 3> pos_{};   // H(s)/s^2
-  std::array<Cascade<2>, 3> acc_{};   // H(s)
-  std::array<Cascade<1>, 3> ang_{};   // H(s)/s
+  std::array<Cascade<2>, 3> pos_{};  // H(s)/s^2
+  std::array<Cascade<2>, 3> acc_{};  // H(s)
+  std::array<Cascade<1>, 3> ang_{};  // H(s)/s
   std::array<Cascade<1>, 2> tilt_lp_{};
   double tilt_roll_ = 0.0, tilt_pitch_ = 0.0;
   WashoutOutput out_{};

@@ -21,11 +21,11 @@
 namespace hsim::ship {
 
 struct MonitorParams {
-  double roll_limit_deg = 3.0;       // seed paper: landing discouraged above 3 deg roll or pitch
+  double roll_limit_deg = 3.0;  // seed paper: landing discouraged above 3 deg roll or pitch
   double pitch_limit_deg = 3.0;
-  double heave_rate_limit_mps = 2.0; // navy design limit for deck vertical velocity (see README)
+  double heave_rate_limit_mps = 2.0;  // navy design limit for deck vertical velocity (see README)
   double min_quiescent_s = 10.0;
-  double roll_period_s = 11.0;       // characteristic periods for the energy index
+  double roll_period_s = 11.0;  // characteristic periods for the energy index
   double pitch_period_s = 7.0;
   double heave_period_s = 7.0;
   double green_index = 0.5;
@@ -40,19 +40,19 @@ struct QuiescentPeriod {
 };
 
 struct MonitorOutput {
-  double t_s = 0.0;              // time of the sample just processed
+  double t_s = 0.0;  // time of the sample just processed
   double roll_deg = 0.0;
   double pitch_deg = 0.0;
-  double heave_rate_mps = 0.0;   // landing spot, up positive
+  double heave_rate_mps = 0.0;  // landing spot, up positive
   bool within_limits = false;
-  double quiet_for_s = 0.0;      // length of the current within-limits run
+  double quiet_for_s = 0.0;          // length of the current within-limits run
   bool in_quiescent_period = false;  // current run already >= min_quiescent_s
   double energy_index = 0.0;
   LandingCue cue = LandingCue::kRed;
-  bool period_closed = false;    // a quiescent period ended with this sample
-  QuiescentPeriod closed{};      // ... this one
+  bool period_closed = false;  // a quiescent period ended with this sample
+  QuiescentPeriod closed{};    // ... this one
   std::uint64_t periods_found = 0;
-  double time_within_s = 0.0;    // total time within limits so far
+  double time_within_s = 0.0;  // total time within limits so far
   double time_total_s = 0.0;
 };
 

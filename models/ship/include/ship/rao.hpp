@@ -70,9 +70,9 @@ Complex roll_excitation(const HullParticulars& h, double omega_radps, double hea
 
 // 1-DOF roll: (I44 + A44) phi'' + B44 phi' + C44 phi = C44 * excitation.
 struct RollOscillator {
-  double inertia_kgm2 = 0.0;        // I44 + A44
-  double stiffness_Nmprad = 0.0;    // C44 = rho g V GM
-  double damping_Nmsprad = 0.0;     // B44 = 2 zeta sqrt(C44 (I44 + A44))
+  double inertia_kgm2 = 0.0;      // I44 + A44
+  double stiffness_Nmprad = 0.0;  // C44 = rho g V GM
+  double damping_Nmsprad = 0.0;   // B44 = 2 zeta sqrt(C44 (I44 + A44))
   double natural_period_s() const noexcept;
   double damping_ratio() const noexcept;
   // phi / excitation at encounter frequency omega_e (>= 0).
@@ -80,7 +80,7 @@ struct RollOscillator {
 };
 
 // A table on the given grid from the closed forms (roll from the oscillator at zero speed).
-RaoTable make_closed_form_table(const HullParticulars& h, const RollOscillator& roll, const std::vector<double>& omega_radps,
-                                const std::vector<double>& heading_deg);
+RaoTable make_closed_form_table(const HullParticulars& h, const RollOscillator& roll,
+                                const std::vector<double>& omega_radps, const std::vector<double>& heading_deg);
 
 }  // namespace hsim::ship

@@ -23,8 +23,8 @@ inline constexpr double kGravity_mps2 = 9.80665;
 inline constexpr double kSeawaterDensity_kgpm3 = 1025.0;
 
 enum class SpectrumKind {
-  kJonswap,            // Hasselmann et al. 1973, configurable peak enhancement gamma
-  kPiersonMoskowitz,   // modified two-parameter PM (ITTC 1978 / Bretschneider) in (Hs, Tp)
+  kJonswap,           // Hasselmann et al. 1973, configurable peak enhancement gamma
+  kPiersonMoskowitz,  // modified two-parameter PM (ITTC 1978 / Bretschneider) in (Hs, Tp)
 };
 
 // One line of the pinned sea-state table: Bales, S.L. (1983), "Designing
@@ -61,14 +61,14 @@ double spreading_density(double s, double dtheta_rad) noexcept;
 
 struct SeaParams {
   SpectrumKind spectrum = SpectrumKind::kJonswap;
-  double hs_m = 3.25;                 // Bales SS5 mean
-  double tp_s = 9.7;                  // Bales SS5 most probable modal period
-  double gamma = 3.3;                 // JONSWAP peak enhancement (mean North Sea value)
-  double toward_deg = 0.0;            // mean direction the waves travel toward, NED from north
-  double spreading_s = 1.0;           // cos^(2s) exponent; 0 = long-crested
+  double hs_m = 3.25;        // Bales SS5 mean
+  double tp_s = 9.7;         // Bales SS5 most probable modal period
+  double gamma = 3.3;        // JONSWAP peak enhancement (mean North Sea value)
+  double toward_deg = 0.0;   // mean direction the waves travel toward, NED from north
+  double spreading_s = 1.0;  // cos^(2s) exponent; 0 = long-crested
   int n_frequencies = 100;
-  int n_directions = 24;              // forced to 1 when spreading_s == 0
-  double omega_min_over_peak = 0.5;   // frequency band [lo, hi] * omega_p
+  int n_directions = 24;             // forced to 1 when spreading_s == 0
+  double omega_min_over_peak = 0.5;  // frequency band [lo, hi] * omega_p
   double omega_max_over_peak = 5.0;
   std::uint64_t seed = 1;
 
@@ -110,10 +110,10 @@ class Sea {
   double elevation_m(double x_north_m, double y_east_m, double t_s) const noexcept;
 
   struct Kinematics {
-    double elevation_m = 0.0;           // up
-    double elevation_rate_mps = 0.0;    // up
-    frames::Vec3 velocity_ned_mps = frames::Vec3::Zero();      // water particle velocity
-    frames::Vec3 acceleration_ned_mps2 = frames::Vec3::Zero(); // local acceleration d/dt at the point
+    double elevation_m = 0.0;                                   // up
+    double elevation_rate_mps = 0.0;                            // up
+    frames::Vec3 velocity_ned_mps = frames::Vec3::Zero();       // water particle velocity
+    frames::Vec3 acceleration_ned_mps2 = frames::Vec3::Zero();  // local acceleration d/dt at the point
   };
   // Linear (Airy) deep-water kinematics at a world point with depth z_down_m
   // (> 0 below the mean surface; values above the surface use z = 0, i.e.
@@ -132,7 +132,7 @@ class Sea {
 class FixedPointRecorder {
  public:
   FixedPointRecorder(const Sea& sea, double x_north_m, double y_east_m, double t0_s, double dt_s);
-  double next() noexcept;   // elevation at t0 + n dt, n = 0, 1, ...
+  double next() noexcept;  // elevation at t0 + n dt, n = 0, 1, ...
  private:
   void anchor() noexcept;
   const Sea* sea_;

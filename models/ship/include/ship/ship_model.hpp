@@ -46,9 +46,9 @@ struct RollParams {
 };
 
 struct ManoeuvringParams {
-  double surge_added_mass_fraction = 0.05;  // A11 / m
-  double sway_added_mass_fraction = 0.80;   // A22 / m
-  double yaw_added_inertia_fraction = 0.60; // A66 / Izz
+  double surge_added_mass_fraction = 0.05;   // A11 / m
+  double sway_added_mass_fraction = 0.80;    // A22 / m
+  double yaw_added_inertia_fraction = 0.60;  // A66 / Izz
   double surge_damping_lin_Nspm = 2.0e4;
   double surge_damping_quad_Ns2pm2 = 5.3e3;
   double sway_damping_lin_Nspm = 3.0e5;
@@ -64,10 +64,10 @@ struct ManoeuvringParams {
 };
 
 struct AutopilotParams {
-  double heading_kp = 6.0;        // rad rudder per rad heading error, at design speed
-  double heading_ki_ps = 0.02;    // per second
-  double heading_kd_s = 75.0;     // rad rudder per rad/s yaw rate
-  double design_speed_mps = 6.17; // gains scale with (design / u)^2, at most x4
+  double heading_kp = 6.0;         // rad rudder per rad heading error, at design speed
+  double heading_ki_ps = 0.02;     // per second
+  double heading_kd_s = 75.0;      // rad rudder per rad/s yaw rate
+  double design_speed_mps = 6.17;  // gains scale with (design / u)^2, at most x4
   double speed_kp_Nspm = 3.5e5;
   double speed_ki_Npm = 5.0e3;
 };
@@ -80,8 +80,8 @@ struct DeckParams {
 };
 
 struct WaveEvalParams {
-  double update_interval_s = 0.1;       // spacing of the wave-sum nodes (see README for the error bound)
-  double coefficient_refresh_s = 1.0;   // every component's RAO coefficients are refreshed within this
+  double update_interval_s = 0.1;      // spacing of the wave-sum nodes (see README for the error bound)
+  double coefficient_refresh_s = 1.0;  // every component's RAO coefficients are refreshed within this
 };
 
 struct Params {
@@ -94,7 +94,7 @@ struct Params {
   WaveEvalParams waves{};
   MonitorParams monitor{};
   FrequencyAxis frequency_axis = FrequencyAxis::kEncounter;
-  RaoTable rao{};   // filled by the config reader (closed form or file)
+  RaoTable rao{};  // filled by the config reader (closed form or file)
 
   // Derived.
   double izz_kgm2() const noexcept { return hull.displacement_kg * hull.kzz_m * hull.kzz_m; }
@@ -255,8 +255,8 @@ class ShipModel {
   enum class Change : std::uint8_t { kNone, kPriming, kFading };
   struct SeaChange {
     Change stage = Change::kNone;
-    std::size_t primed = 0;    // incoming components with coefficients (priming)
-    double t_start_s = 0.0;    // the fade, from the first wave node after the priming
+    std::size_t primed = 0;  // incoming components with coefficients (priming)
+    double t_start_s = 0.0;  // the fade, from the first wave node after the priming
     double duration_s = 0.0;
   } change_;
   std::size_t refresh_cursor_ = 0;
