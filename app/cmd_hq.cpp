@@ -143,46 +143,55 @@ double coupling_db(const Result& r) {
 std::string num(double v, const char* f = "{:.2f}") {
   return std::isnan(v) ? std::string("-") : fmt::format(fmt::runtime(f), v);
 }
+
 nlohmann::json jnum(double v) { return std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v); }
 
-void run_hq(const Options& o) {
-  const auto t_start = std::chrono::steady_clock::now();
+// What the sweeps fly from: the aircraft, its control system, the criteria.
+struct HqSetup {
+  heli::Params params;
+  std::optional<heli::Model> model;
+  double dt = 0.0;
+  std::optional<control_system::ControlSystemParams> cs;
+  afcs::Params afcs_params;
+  Criteria crit;
+  std::vector<heli::TrimTarget> targets;  // one per speed
+  std::vector<heli::TrimResult> trims;
+};
+
+// The aircraft file read and checked, and the model trimmed at each speed;
+// "" or why not.
+std::string prepare_hq(const Options& o, HqSetup& h) {
   const std::string path = o.aircraft.empty() ? config::default_aircraft_path() : o.aircraft;
   config::Document doc(path);
-  const heli::Params params = config::read_aircraft(doc);
-  const std::optional<config::ControlSystemSpec> spec = config::read_control_system(doc, params.rigging);
+  h.params = config::read_aircraft(doc);
+  const std::optional<config::ControlSystemSpec> spec = config::read_control_system(doc, h.params.rigging);
   (void)config::read_landing_gear(doc.root());
   doc.finish();
-  const heli::Model model(params);
-  const double dt = model.nominal_dt_s();
-  std::optional<control_system::ControlSystemParams> cs;
-  if (spec) cs = spec->at_step(dt);
-  const afcs::Params afcs_params;
-  const Criteria crit = load_criteria(o.criteria.empty() ? config::config_dir() + "/hq/ads33e.toml" : o.criteria);
-
-  // The trims.
-  std::vector<heli::TrimTarget> targets;
-  std::vector<heli::TrimResult> trims;
+  h.model.emplace(h.params);
+  const heli::Model& model = *h.model;
+  h.dt = model.nominal_dt_s();
+  if (spec) h.cs = spec->at_step(h.dt);
+  h.crit = load_criteria(o.criteria.empty() ? config::config_dir() + "/hq/ads33e.toml" : o.criteria);
   for (double v : o.speeds_kt) {
     heli::TrimTarget t;
     t.speed_kt = v;
     t.altitude_m = units::ft_to_m(o.altitude_ft);
     heli::TrimResult tr = heli::trim(model, t);
-    if (!tr.converged) {
-      std::fprintf(stderr, "hsim hq: no trim at %.0f kt, %.0f ft: %s\n", v, o.altitude_ft, tr.message.c_str());
-      exit_code() = 3;
-      return;
-    }
-    targets.push_back(t);
-    trims.push_back(std::move(tr));
+    if (!tr.converged) return fmt::format("no trim at {:.0f} kt, {:.0f} ft: {}", v, o.altitude_ft, tr.message);
+    h.targets.push_back(t);
+    h.trims.push_back(std::move(tr));
   }
+  return "";
+}
 
+// Every axis with and without the SAS at each speed, the servos' effect, the added delays.
+std::vector<Case> hq_cases(const Options& o, bool control_system) {
   std::vector<Case> cases;
   for (double v : o.speeds_kt) {
     for (SweepAxis a : {SweepAxis::kPitch, SweepAxis::kRoll, SweepAxis::kYaw, SweepAxis::kHeave}) {
       for (bool sas : {true, false}) cases.push_back({v, a, sas, true, 0.0, "main"});
     }
-    if (cs) {
+    if (control_system) {
       for (SweepAxis a : {SweepAxis::kPitch, SweepAxis::kRoll}) cases.push_back({v, a, true, false, 0.0, "no-servos"});
     }
   }
@@ -192,34 +201,40 @@ void run_hq(const Options& o) {
     }
   }
 
-  const auto fly = [&](const Case& c) {
-    Result r;
-    r.c = c;
-    const std::size_t k =
-        static_cast<std::size_t>(std::find(o.speeds_kt.begin(), o.speeds_kt.end(), c.speed_kt) - o.speeds_kt.begin());
-    hq::SweepSpec s;
-    s.axis = c.axis;
-    s.sas = c.sas;
-    if (c.control_system) s.control_system = cs;
-    s.added_delay_ticks = static_cast<std::size_t>(std::llround(c.added_delay_ms * 1e-3 / dt));
-    r.c.added_delay_ms = static_cast<double>(s.added_delay_ticks) * dt * 1e3;  // as flown, whole ticks
-    s.chirp.duration_s = o.duration_s;
-    s.chirp.amplitude = o.amplitude_pct / 100.0;
-    const hq::SweepRecord rec = fly_sweep(model, trims[k], targets[k], afcs_params, s, dt);
-    r.failure = rec.failure;
-    r.worst_excursion_deg = rec.worst_excursion_deg;
-    if (!rec.failure.empty()) return r;
-    r.frf = hsim::hq::estimate_frequency_response(rec.input, rec.response, rec.dt_s);
-    if (!rec.off_axis.empty()) r.off = hsim::hq::estimate_frequency_response(rec.input, rec.off_axis, rec.dt_s);
-    if (c.axis == SweepAxis::kHeave) {
-      r.heave = hsim::hq::fit_first_order_delay(r.frf, 5.0);
-    } else {
-      r.m = hsim::hq::attitude_metrics(r.frf);
-      r.coupling_db = coupling_db(r);
-    }
-    return r;
-  };
-  // The sweeps are independent: as many at once as there are cores.
+  return cases;
+}
+
+Result fly_case(const Options& o, const HqSetup& h, const Case& c) {
+  Result r;
+  r.c = c;
+  const std::size_t k =
+      static_cast<std::size_t>(std::find(o.speeds_kt.begin(), o.speeds_kt.end(), c.speed_kt) - o.speeds_kt.begin());
+  hq::SweepSpec s;
+  s.axis = c.axis;
+  s.sas = c.sas;
+  if (c.control_system) s.control_system = h.cs;
+  s.added_delay_ticks = static_cast<std::size_t>(std::llround(c.added_delay_ms * 1e-3 / h.dt));
+  r.c.added_delay_ms = static_cast<double>(s.added_delay_ticks) * h.dt * 1e3;  // as flown, whole ticks
+  s.chirp.duration_s = o.duration_s;
+  s.chirp.amplitude = o.amplitude_pct / 100.0;
+  const hq::SweepRecord rec = fly_sweep(*h.model, h.trims[k], h.targets[k], h.afcs_params, s, h.dt);
+  r.failure = rec.failure;
+  r.worst_excursion_deg = rec.worst_excursion_deg;
+  if (!rec.failure.empty()) return r;
+  r.frf = hsim::hq::estimate_frequency_response(rec.input, rec.response, rec.dt_s);
+  if (!rec.off_axis.empty()) r.off = hsim::hq::estimate_frequency_response(rec.input, rec.off_axis, rec.dt_s);
+  if (c.axis == SweepAxis::kHeave) {
+    r.heave = hsim::hq::fit_first_order_delay(r.frf, 5.0);
+  } else {
+    r.m = hsim::hq::attitude_metrics(r.frf);
+    r.coupling_db = coupling_db(r);
+  }
+  return r;
+}
+
+// The sweeps are independent: as many at once as there are cores.
+std::vector<Result> fly_cases(const Options& o, const HqSetup& h, const std::vector<Case>& cases) {
+  const auto fly = [&](const Case& c) { return fly_case(o, h, c); };
   std::vector<Result> results(cases.size());
   const std::size_t workers = std::max(1U, std::thread::hardware_concurrency());
   for (std::size_t first = 0; first < cases.size(); first += workers) {
@@ -230,142 +245,169 @@ void run_hq(const Options& o) {
     for (std::size_t i = 0; i < running.size(); ++i) results[first + i] = running[i].get();
   }
 
-  // Plots: a Bode plot per axis and speed, and the bandwidth / phase-delay chart.
-  std::vector<std::string> plots;
-  std::string plot_error;
-  if (!o.no_plots) {
-    const std::string dir = o.plot_dir.empty() ? "reports/hq" : o.plot_dir;
-    std::error_code ec;
-    fs::create_directories(dir, ec);
-    for (double v : o.speeds_kt) {
-      for (SweepAxis a : {SweepAxis::kPitch, SweepAxis::kRoll, SweepAxis::kYaw, SweepAxis::kHeave}) {
-        Panel gain{"gain", "frequency (rad/s)", a == SweepAxis::kHeave ? "dB (m/s per %)" : "dB (deg per %)", {}, {}};
-        Panel phase{"phase", "frequency (rad/s)", "deg", {}, {-135.0, -180.0}};
-        Panel coh{"coherence", "frequency (rad/s)", "gamma^2", {}, {0.6}};
-        for (Panel* q : {&gain, &phase, &coh}) {
-          q->log_x = true;
-          q->x_min = 0.1;
-          q->x_max = 20.0;
-        }
-        for (const Result& r : results) {
-          if (r.c.speed_kt != v || r.c.axis != a || r.c.role == "delay" || !r.failure.empty()) continue;
-          gain.series.push_back({r.c.label(), r.frf.w_radps, r.frf.gain_db});
-          phase.series.push_back({r.c.label(), r.frf.w_radps, r.frf.phase_deg});
-          coh.series.push_back({r.c.label(), r.frf.w_radps, r.frf.coherence});
-        }
-        const std::string file = fmt::format("{}/bode-{}-{:.0f}kt.png", dir, hq::to_string(a), v);
-        const std::string e = plot_png(file,
-                                       fmt::format("{}: {} response at {:.0f} kt (sweep 0.1-20 rad/s, {:.0f} s)",
-                                                   params.name, hq::to_string(a), v, o.duration_s),
-                                       {gain, phase, coh});
-        if (e.empty())
-          plots.push_back(file);
-        else
-          plot_error = e;
-      }
-    }
-    Panel chart{"ADS-33E-PRF attitude bandwidth and phase delay (boundaries: see config/hq/README.md)",
-                "bandwidth (rad/s)",
-                "phase delay (s, least-squares line from w180 to 2 w180)",
-                {},
-                {0.1}};
-    for (const Result& r : results) {
-      if (r.c.axis == SweepAxis::kHeave || !r.failure.empty() || std::isnan(r.m.bandwidth_radps)) continue;
-      chart.series.push_back({r.c.label(), {r.m.bandwidth_radps}, {r.m.phase_delay_fit_s}, "points pointsize 2"});
-    }
-    for (const Criteria::Boundary& b : crit.boundaries) chart.series.push_back({b.name, b.w, b.tau, "lines lw 2"});
-    if (crit.boundaries.empty()) chart.title += fmt::format(" - no level boundaries in {}", crit.file);
-    const std::string file = dir + "/ads33-bandwidth-phase-delay.png";
-    const std::string e =
-        plot_png(file, fmt::format("{}: small-amplitude attitude response", params.name), {chart}, 1200, 600);
-    if (e.empty())
-      plots.push_back(file);
-    else
-      plot_error = e;
-  }
+  return results;
+}
 
+// A Bode plot per axis and speed, and the bandwidth / phase-delay chart:
+// the files written, and the last plotting error ("" if none).
+std::vector<std::string> write_hq_plots(const Options& o, const HqSetup& h, const std::vector<Result>& results,
+                                        std::string& plot_error) {
+  std::vector<std::string> plots;
+  const std::string dir = o.plot_dir.empty() ? "reports/hq" : o.plot_dir;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  for (double v : o.speeds_kt) {
+    for (SweepAxis a : {SweepAxis::kPitch, SweepAxis::kRoll, SweepAxis::kYaw, SweepAxis::kHeave}) {
+      Panel gain{"gain", "frequency (rad/s)", a == SweepAxis::kHeave ? "dB (m/s per %)" : "dB (deg per %)", {}, {}};
+      Panel phase{"phase", "frequency (rad/s)", "deg", {}, {-135.0, -180.0}};
+      Panel coh{"coherence", "frequency (rad/s)", "gamma^2", {}, {0.6}};
+      for (Panel* q : {&gain, &phase, &coh}) {
+        q->log_x = true;
+        q->x_min = 0.1;
+        q->x_max = 20.0;
+      }
+      for (const Result& r : results) {
+        if (r.c.speed_kt != v || r.c.axis != a || r.c.role == "delay" || !r.failure.empty()) continue;
+        gain.series.push_back({r.c.label(), r.frf.w_radps, r.frf.gain_db});
+        phase.series.push_back({r.c.label(), r.frf.w_radps, r.frf.phase_deg});
+        coh.series.push_back({r.c.label(), r.frf.w_radps, r.frf.coherence});
+      }
+      const std::string file = fmt::format("{}/bode-{}-{:.0f}kt.png", dir, hq::to_string(a), v);
+      const std::string e = plot_png(file,
+                                     fmt::format("{}: {} response at {:.0f} kt (sweep 0.1-20 rad/s, {:.0f} s)",
+                                                 h.params.name, hq::to_string(a), v, o.duration_s),
+                                     {gain, phase, coh});
+      if (e.empty())
+        plots.push_back(file);
+      else
+        plot_error = e;
+    }
+  }
+  Panel chart{"ADS-33E-PRF attitude bandwidth and phase delay (boundaries: see config/hq/README.md)",
+              "bandwidth (rad/s)",
+              "phase delay (s, least-squares line from w180 to 2 w180)",
+              {},
+              {0.1}};
+  for (const Result& r : results) {
+    if (r.c.axis == SweepAxis::kHeave || !r.failure.empty() || std::isnan(r.m.bandwidth_radps)) continue;
+    chart.series.push_back({r.c.label(), {r.m.bandwidth_radps}, {r.m.phase_delay_fit_s}, "points pointsize 2"});
+  }
+  for (const Criteria::Boundary& b : h.crit.boundaries) chart.series.push_back({b.name, b.w, b.tau, "lines lw 2"});
+  if (h.crit.boundaries.empty()) chart.title += fmt::format(" - no level boundaries in {}", h.crit.file);
+  const std::string file = dir + "/ads33-bandwidth-phase-delay.png";
+  const std::string e =
+      plot_png(file, fmt::format("{}: small-amplitude attitude response", h.params.name), {chart}, 1200, 600);
+  if (e.empty())
+    plots.push_back(file);
+  else
+    plot_error = e;
+  return plots;
+}
+
+nlohmann::json hq_json(const Options& o, const HqSetup& h, const std::vector<Result>& results,
+                       const std::vector<std::string>& plots, const std::string& plot_error, double cpu_s) {
+  nlohmann::json j;
+  j["aircraft"] = h.params.name;
+  j["altitude_ft"] = o.altitude_ft;
+  j["sweep"] = {
+      {"w_min_radps", 0.1}, {"w_max_radps", 20.0}, {"duration_s", o.duration_s}, {"amplitude_pct", o.amplitude_pct}};
+  j["control_system"] = h.cs.has_value();
+  j["criteria"] = {{"file", h.crit.file}, {"boundaries", h.crit.boundaries.size()}};
+  nlohmann::json arr = nlohmann::json::array();
+  for (const Result& r : results) {
+    nlohmann::json x = {{"axis", hq::to_string(r.c.axis)},
+                        {"speed_kt", r.c.speed_kt},
+                        {"sas", r.c.sas},
+                        {"servos", r.c.control_system},
+                        {"added_delay_ms", r.c.added_delay_ms},
+                        {"role", r.c.role},
+                        {"worst_excursion_deg", r.worst_excursion_deg}};
+    if (!r.failure.empty()) x["failure"] = r.failure;
+    if (r.c.axis == SweepAxis::kHeave) {
+      const int level = heave_level(h.crit, r.c.speed_kt, r.heave.time_constant_s, r.heave.delay_s);
+      x["heave"] = {{"gain_mps_per_pct", jnum(r.heave.gain)},
+                    {"time_constant_s", jnum(r.heave.time_constant_s)},
+                    {"delay_s", jnum(r.heave.delay_s)},
+                    {"rms_relative_error", jnum(r.heave.rms_relative_error)},
+                    {"level", level > 0 ? nlohmann::json(level) : nlohmann::json(nullptr)}};
+    } else {
+      x["w180_radps"] = jnum(r.m.w180_radps);
+      x["bandwidth_phase_radps"] = jnum(r.m.bandwidth_phase_radps);
+      x["bandwidth_gain_radps"] = jnum(r.m.bandwidth_gain_radps);
+      x["bandwidth_radps"] = jnum(r.m.bandwidth_radps);
+      x["phase_delay_s"] = jnum(r.m.phase_delay_s);
+      x["phase_delay_fit_s"] = jnum(r.m.phase_delay_fit_s);
+      x["phase_fit_r2"] = jnum(r.m.phase_fit_r2);
+      x["coherence_at_w180"] = jnum(r.m.coherence_at_w180);
+      x["coupling_db"] = jnum(r.coupling_db);
+    }
+    arr.push_back(x);
+  }
+  j["cases"] = arr;
+  j["plots"] = plots;
+  if (!plot_error.empty()) j["plot_error"] = plot_error;
+  j["wall_s"] = cpu_s;
+  return j;
+}
+
+void print_hq_table(const Options& o, const HqSetup& h, const std::vector<Result>& results,
+                    const std::vector<std::string>& plots, const std::string& plot_error, double cpu_s) {
+  std::printf("%s: handling qualities from frequency sweeps (0.1-20 rad/s, %.0f s, %.0f %% of travel), %.0f ft\n",
+              h.params.name.c_str(), o.duration_s, o.amplitude_pct, o.altitude_ft);
+  std::printf("  control system: %s\n", h.cs ? "the aircraft file's (servos, swashplate)" : "none (rigging to blades)");
+  std::printf("%-34s %6s %6s %7s %6s %7s %7s %5s %5s %7s %5s\n", "case", "w180", "bw_ph", "bw_gain", "bw", "tau_p",
+              "tau_fit", "r2", "coh", "couple", "excur");
+  std::printf("%-34s %6s %6s %7s %6s %7s %7s %5s %5s %7s %5s\n", "", "rad/s", "rad/s", "rad/s", "rad/s", "s", "s", "",
+              "", "dB", "deg");
+  for (const Result& r : results) {
+    if (!r.failure.empty()) {
+      std::printf("%-34s %s (worst attitude excursion %.1f deg)\n", r.c.label().c_str(), r.failure.c_str(),
+                  r.worst_excursion_deg);
+      continue;
+    }
+    if (r.c.axis == SweepAxis::kHeave) {
+      const int level = heave_level(h.crit, r.c.speed_kt, r.heave.time_constant_s, r.heave.delay_s);
+      std::printf("%-34s heave fit: K %s m/s per %%, T %s s, tau %s s (rms error %s)%s\n", r.c.label().c_str(),
+                  num(r.heave.gain, "{:.3f}").c_str(), num(r.heave.time_constant_s).c_str(),
+                  num(r.heave.delay_s, "{:.3f}").c_str(), num(r.heave.rms_relative_error, "{:.3f}").c_str(),
+                  level > 0 ? fmt::format(": Level {}", level).c_str() : "");
+      continue;
+    }
+    std::printf("%-34s %6s %6s %7s %6s %7s %7s %5s %5s %7s %5.1f\n", r.c.label().c_str(), num(r.m.w180_radps).c_str(),
+                num(r.m.bandwidth_phase_radps).c_str(), num(r.m.bandwidth_gain_radps).c_str(),
+                num(r.m.bandwidth_radps).c_str(), num(r.m.phase_delay_s, "{:.3f}").c_str(),
+                num(r.m.phase_delay_fit_s, "{:.3f}").c_str(), num(r.m.phase_fit_r2).c_str(),
+                num(r.m.coherence_at_w180).c_str(), num(r.coupling_db, "{:.1f}").c_str(), r.worst_excursion_deg);
+  }
+  std::printf(
+      "  tau_p: ADS-33E's two-point phase delay; tau_fit: from the least-squares line through the phase\n"
+      "  between w180 and 2 w180 (r2: how straight it is there; below 0.9 a rotor mode bends it and\n"
+      "  neither figure is a delay); coupling: off-axis over on-axis attitude, mean from bw to w180\n");
+  if (h.crit.boundaries.empty()) {
+    std::printf("  levels: no pitch/roll boundaries in %s (config/hq/README.md)\n", h.crit.file.c_str());
+  }
+  for (const std::string& p : plots) std::printf("  plot: %s\n", p.c_str());
+  if (!plot_error.empty()) std::printf("  plot failed: %s\n", plot_error.c_str());
+  std::printf("  %zu sweeps in %.1f s\n", results.size(), cpu_s);
+}
+
+void run_hq(const Options& o) {
+  const auto t_start = std::chrono::steady_clock::now();
+  HqSetup h;
+  if (const std::string err = prepare_hq(o, h); !err.empty()) {
+    std::fprintf(stderr, "hsim hq: %s\n", err.c_str());
+    exit_code() = 3;
+    return;
+  }
+  const std::vector<Result> results = fly_cases(o, h, hq_cases(o, h.cs.has_value()));
+  std::string plot_error;
+  const std::vector<std::string> plots =
+      o.no_plots ? std::vector<std::string>{} : write_hq_plots(o, h, results, plot_error);
   const double cpu_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   if (o.json) {
-    nlohmann::json j;
-    j["aircraft"] = params.name;
-    j["altitude_ft"] = o.altitude_ft;
-    j["sweep"] = {
-        {"w_min_radps", 0.1}, {"w_max_radps", 20.0}, {"duration_s", o.duration_s}, {"amplitude_pct", o.amplitude_pct}};
-    j["control_system"] = cs.has_value();
-    j["criteria"] = {{"file", crit.file}, {"boundaries", crit.boundaries.size()}};
-    nlohmann::json arr = nlohmann::json::array();
-    for (const Result& r : results) {
-      nlohmann::json x = {{"axis", hq::to_string(r.c.axis)},
-                          {"speed_kt", r.c.speed_kt},
-                          {"sas", r.c.sas},
-                          {"servos", r.c.control_system},
-                          {"added_delay_ms", r.c.added_delay_ms},
-                          {"role", r.c.role},
-                          {"worst_excursion_deg", r.worst_excursion_deg}};
-      if (!r.failure.empty()) x["failure"] = r.failure;
-      if (r.c.axis == SweepAxis::kHeave) {
-        const int level = heave_level(crit, r.c.speed_kt, r.heave.time_constant_s, r.heave.delay_s);
-        x["heave"] = {{"gain_mps_per_pct", jnum(r.heave.gain)},
-                      {"time_constant_s", jnum(r.heave.time_constant_s)},
-                      {"delay_s", jnum(r.heave.delay_s)},
-                      {"rms_relative_error", jnum(r.heave.rms_relative_error)},
-                      {"level", level > 0 ? nlohmann::json(level) : nlohmann::json(nullptr)}};
-      } else {
-        x["w180_radps"] = jnum(r.m.w180_radps);
-        x["bandwidth_phase_radps"] = jnum(r.m.bandwidth_phase_radps);
-        x["bandwidth_gain_radps"] = jnum(r.m.bandwidth_gain_radps);
-        x["bandwidth_radps"] = jnum(r.m.bandwidth_radps);
-        x["phase_delay_s"] = jnum(r.m.phase_delay_s);
-        x["phase_delay_fit_s"] = jnum(r.m.phase_delay_fit_s);
-        x["phase_fit_r2"] = jnum(r.m.phase_fit_r2);
-        x["coherence_at_w180"] = jnum(r.m.coherence_at_w180);
-        x["coupling_db"] = jnum(r.coupling_db);
-      }
-      arr.push_back(x);
-    }
-    j["cases"] = arr;
-    j["plots"] = plots;
-    if (!plot_error.empty()) j["plot_error"] = plot_error;
-    j["wall_s"] = cpu_s;
-    std::cout << j.dump(1) << "\n";
+    std::cout << hq_json(o, h, results, plots, plot_error, cpu_s).dump(1) << "\n";
   } else {
-    std::printf("%s: handling qualities from frequency sweeps (0.1-20 rad/s, %.0f s, %.0f %% of travel), %.0f ft\n",
-                params.name.c_str(), o.duration_s, o.amplitude_pct, o.altitude_ft);
-    std::printf("  control system: %s\n", cs ? "the aircraft file's (servos, swashplate)" : "none (rigging to blades)");
-    std::printf("%-34s %6s %6s %7s %6s %7s %7s %5s %5s %7s %5s\n", "case", "w180", "bw_ph", "bw_gain", "bw", "tau_p",
-                "tau_fit", "r2", "coh", "couple", "excur");
-    std::printf("%-34s %6s %6s %7s %6s %7s %7s %5s %5s %7s %5s\n", "", "rad/s", "rad/s", "rad/s", "rad/s", "s", "s", "",
-                "", "dB", "deg");
-    for (const Result& r : results) {
-      if (!r.failure.empty()) {
-        std::printf("%-34s %s (worst attitude excursion %.1f deg)\n", r.c.label().c_str(), r.failure.c_str(),
-                    r.worst_excursion_deg);
-        continue;
-      }
-      if (r.c.axis == SweepAxis::kHeave) {
-        const int level = heave_level(crit, r.c.speed_kt, r.heave.time_constant_s, r.heave.delay_s);
-        std::printf("%-34s heave fit: K %s m/s per %%, T %s s, tau %s s (rms error %s)%s\n", r.c.label().c_str(),
-                    num(r.heave.gain, "{:.3f}").c_str(), num(r.heave.time_constant_s).c_str(),
-                    num(r.heave.delay_s, "{:.3f}").c_str(), num(r.heave.rms_relative_error, "{:.3f}").c_str(),
-                    level > 0 ? fmt::format(": Level {}", level).c_str() : "");
-        continue;
-      }
-      std::printf("%-34s %6s %6s %7s %6s %7s %7s %5s %5s %7s %5.1f\n", r.c.label().c_str(), num(r.m.w180_radps).c_str(),
-                  num(r.m.bandwidth_phase_radps).c_str(), num(r.m.bandwidth_gain_radps).c_str(),
-                  num(r.m.bandwidth_radps).c_str(), num(r.m.phase_delay_s, "{:.3f}").c_str(),
-                  num(r.m.phase_delay_fit_s, "{:.3f}").c_str(), num(r.m.phase_fit_r2).c_str(),
-                  num(r.m.coherence_at_w180).c_str(), num(r.coupling_db, "{:.1f}").c_str(), r.worst_excursion_deg);
-    }
-    std::printf(
-        "  tau_p: ADS-33E's two-point phase delay; tau_fit: from the least-squares line through the phase\n"
-        "  between w180 and 2 w180 (r2: how straight it is there; below 0.9 a rotor mode bends it and\n"
-        "  neither figure is a delay); coupling: off-axis over on-axis attitude, mean from bw to w180\n");
-    if (crit.boundaries.empty()) {
-      std::printf("  levels: no pitch/roll boundaries in %s (config/hq/README.md)\n", crit.file.c_str());
-    }
-    for (const std::string& p : plots) std::printf("  plot: %s\n", p.c_str());
-    if (!plot_error.empty()) std::printf("  plot failed: %s\n", plot_error.c_str());
-    std::printf("  %zu sweeps in %.1f s\n", results.size(), cpu_s);
+    print_hq_table(o, h, results, plots, plot_error, cpu_s);
   }
   for (const Result& r : results) {
     if (!r.failure.empty()) exit_code() = 3;
