@@ -82,7 +82,7 @@ void write_debrief_page(const std::string& dir, const nlohmann::json& s) {
                      esc(text(r.value("ended_by", nlohmann::json("")))), esc(text(s.value("seed", nlohmann::json(0)))));
   }
   h += "<p>Data: <a href='summary.json'>summary.json</a>";
-  for (const char* f : {"history.csv", "events.jsonl"}) {
+  for (const char* f : {"history.csv", "history-columns.json", "events.jsonl"}) {
     if (std::filesystem::exists(dir + "/" + f)) h += fmt::format(", <a href='{0}'>{0}</a>", f);
   }
   h += "; the latency report, when <code>tools/latency/report</code> has made it: <a "

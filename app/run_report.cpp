@@ -453,8 +453,8 @@ void print_run_summary(std::ostream& os, const nlohmann::json& s, const rt::Exec
     os << fmt::format("inceptor events: {}\n", s["inceptors"]["events"].size());
   }
   os << fmt::format(
-      "\nrecorder: {} rows, {} dropped\nreport: {}/ (summary.json, {}history.csv, ship.png, approach.png, "
-      "controls.png, helicopter.png, executive.png, latency.png, tasks.png, index.html)\n",
+      "\nrecorder: {} rows, {} dropped\nreport: {}/ (summary.json, {}history.csv, history-columns.json, ship.png, "
+      "approach.png, controls.png, helicopter.png, executive.png, latency.png, tasks.png, index.html)\n",
       s["recorder"]["rows"].get<std::uint64_t>(), s["recorder"]["dropped"].get<std::uint64_t>(),
       s["report_dir"].get<std::string>(), s.contains("events") ? "events.jsonl, " : "");
   if (s.contains("plot_errors")) os << "plot errors: " << s["plot_errors"].get<std::string>() << "\n";
