@@ -3,7 +3,7 @@
 // it (a JSON object, app/ios/README.md) -> the typed command the dynamics task
 // applies (tasks::IosCommand), and a command -> its fields as events.jsonl
 // and summary.json (ios.commands) show them. Adding a command is its type
-// (flight/commands.hpp), its branch in parse_ios_command and its overload in
+// (flight/commands.hpp), its parser and its row in kParsers and its overload in
 // command_fields (which does not compile without it), and its effect in the
 // flight step.
 #include <string>
