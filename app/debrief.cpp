@@ -52,9 +52,8 @@ std::string details(const nlohmann::json& e) {
 
 constexpr std::size_t kMaxEventRows = 5000;
 
-}  // namespace
-
-void write_debrief_page(const std::string& dir, const nlohmann::json& s) {
+// The result and touchdown, the run's times and seed, and the data files.
+std::string result_section(const std::string& dir, const nlohmann::json& s) {
   std::string h;
   const std::string scenario = s.value("scenario", std::string("?"));
   h += "<!doctype html><html><head><meta charset='utf-8'><title>hsim run: " + esc(scenario) +
@@ -88,6 +87,12 @@ void write_debrief_page(const std::string& dir, const nlohmann::json& s) {
   h += "; the latency report, when <code>tools/latency/report</code> has made it: <a "
        "href='latency.html'>latency.html</a></p>\n";
 
+  return h;
+}
+
+// The instructor's commands with their simulated times.
+std::string commands_section(const nlohmann::json& s) {
+  std::string h;
   if (s.contains("ios")) {
     const auto& ios = s["ios"];
     h += fmt::format("<h2>Instructor's commands</h2>\n<p>served on {}, frozen {:.1f} s in all</p>\n<table>\n",
@@ -104,12 +109,23 @@ void write_debrief_page(const std::string& dir, const nlohmann::json& s) {
     h += "</table>\n";
   }
 
+  return h;
+}
+
+std::string plots_section(const std::string& dir) {
+  std::string h;
   h += "<h2>Plots</h2>\n";
   for (const char* p :
        {"approach.png", "ship.png", "controls.png", "helicopter.png", "executive.png", "latency.png", "tasks.png"}) {
     if (std::filesystem::exists(dir + "/" + p)) h += fmt::format("<p><img src='{0}' alt='{0}'></p>\n", p);
   }
 
+  return h;
+}
+
+// events.jsonl as a table (the first kMaxEventRows lines).
+std::string events_section(const std::string& dir) {
+  std::string h;
   std::ifstream ev(dir + "/events.jsonl");
   if (ev) {
     std::vector<std::string> rows;
@@ -134,13 +150,26 @@ void write_debrief_page(const std::string& dir, const nlohmann::json& s) {
     for (const std::string& r : rows) h += r;
     h += "</table>\n";
   }
+  return h;
+}
+
+// What each column of history.csv is (tasks/history.hpp; also history-columns.json).
+std::string columns_section(const std::string& dir) {
+  std::string h;
   if (std::filesystem::exists(dir + "/history.csv")) {
     // What each column of history.csv is (tasks/history.hpp; also history-columns.json).
     h += "<h2>The columns of history.csv</h2>\n<table>\n" + row({"column", "unit", "what it is"}, "th");
     for (const tasks::HistoryColumn& c : tasks::kHistoryColumns) h += row({c.name, c.unit, c.meaning});
     h += "</table>\n";
   }
-  h += "</body></html>\n";
+  return h;
+}
+
+}  // namespace
+
+void write_debrief_page(const std::string& dir, const nlohmann::json& s) {
+  const std::string h = result_section(dir, s) + commands_section(s) + plots_section(dir) + events_section(dir) +
+                        columns_section(dir) + "</body></html>\n";
   write_atomically(dir + "/index.html", h);
 }
 
