@@ -8,17 +8,17 @@ namespace hsim::flight {
 
 using frames::Vec3;
 
-bool Instructed::apply(const IosCommand& c, const mission::Stick& stick_flown, int engine_count) noexcept {
+void Instructed::apply(const IosCommand& c, const mission::Stick& stick_flown, int engine_count) noexcept {
   if (const auto* w = std::get_if<cmd::Wind>(&c.what)) {
     wind_target_ = mission::wind_ned_mps(w->from_deg, w->speed_kt);
-    return true;
+    return;
   }
   if (const auto* a = std::get_if<cmd::Afcs>(&c.what)) {
     afcs_modes_ = a->modes | kAfcsSetByIos;
-    return true;
+    return;
   }
   const auto* f = std::get_if<cmd::Fail>(&c.what);
-  if (f == nullptr) return false;
+  if (f == nullptr) return;
   const bool on = f->active;
   const auto bit = [on](auto& mask, unsigned n) {
     using M = std::remove_reference_t<decltype(mask)>;
@@ -37,7 +37,6 @@ bool Instructed::apply(const IosCommand& c, const mission::Stick& stick_flown, i
     }
     case Failure::kCount: break;
   }
-  return true;
 }
 
 const Vec3& Instructed::step_wind(double dt_s) noexcept {

@@ -24,10 +24,10 @@ class Instructed {
  public:
   explicit Instructed(const frames::Vec3& wind_ned_mps) noexcept : wind_(wind_ned_mps), wind_target_(wind_ned_mps) {}
 
-  // A wind, AFCS or failure command (others are not this component's:
-  // false). `stick_flown`: the cockpit's stick of the last step (a failed
+  // A wind, AFCS or failure command (others are not this component's and
+  // change nothing here). `stick_flown`: the cockpit's stick of the last step (a failed
   // axis holds it); `engine_count`: the aircraft's engines.
-  bool apply(const IosCommand& c, const mission::Stick& stick_flown, int engine_count) noexcept;
+  void apply(const IosCommand& c, const mission::Stick& stick_flown, int engine_count) noexcept;
   void record(std::uint32_t seq) noexcept { seq_ = seq; }
 
   // The wind of this step: towards the instructor's at kWindRate.

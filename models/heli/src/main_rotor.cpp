@@ -15,11 +15,6 @@ constexpr double kPi = std::numbers::pi;
 // tan(chi_max / 2) with the wake skew angle chi held at most 1 mrad below 90 deg.
 const double kWakeSkewXMax = std::tan(0.5 * (0.5 * kPi - 1e-3));
 
-using Jac = RotorJacobian;
-using Row7 = RotorRow;
-
-Eigen::Matrix3d skew3(const Vec3& a) noexcept { return frames::skew(a); }
-
 }  // namespace
 
 MainRotorModel::MainRotorModel(const MainRotor& m) : m_(m) {
@@ -253,7 +248,7 @@ void MainRotorModel::blade_loads(const RotorState& x, const RotorKinematics& ev,
     rl.ddzeta0[u] = (up.dot(alpha0) - sbt * alpha0.dot(b) + (q_zeta - up.dot(total0)) / i_b) * inv_c2;
     const Vec3 etxb = e_t1.cross(b), upxb = up.cross(b);
     // g = a^T [0 I up] + c v^T j_ah, with v^T skew(r_h) = (v x r_h)^T.
-    const auto blade_row = [&](const Vec3& a, const Vec3& v, double scale, Row7& g) {
+    const auto blade_row = [&](const Vec3& a, const Vec3& v, double scale, RotorRow& g) {
       g.segment<3>(0) = (scale * c_sb) * v.transpose();
       g.segment<3>(3) = scale * (a - c_sb * v.cross(r_h)).transpose();
       g(6) = scale * (a.dot(up) - c_sb * v.dot(rh_x_up));
@@ -294,19 +289,19 @@ void MainRotorModel::hub_jacobians(const RotorKinematics& ev, RotorLoads& rl) co
   const int nb = m.blade_count;
   // The hub loads' Jacobians in z, then in y: J_y = J_z T with
   // T = [[t_hb, -t_hb skew(r_hub), 0], [0, sgn t_hb, 0], [0, 0, 1]].
-  const auto to_y = [&](const Jac& jz, Jac& jy) {
+  const auto to_y = [&](const RotorJacobian& jz, RotorJacobian& jy) {
     jy.leftCols<3>().noalias() = jz.leftCols<3>() * t_hb;
-    jy.middleCols<3>(3).noalias() = -jy.leftCols<3>() * skew3(r_hub);
+    jy.middleCols<3>(3).noalias() = -jy.leftCols<3>() * frames::skew(r_hub);
     jy.middleCols<3>(3).noalias() += ev.sgn * jz.middleCols<3>(3) * t_hb;
     jy.col(6) = jz.col(6);
   };
-  Jac jz;
+  RotorJacobian jz;
   jz.leftCols<3>() = (-nb * m_bl) * Eigen::Matrix3d::Identity();
-  jz.middleCols<3>(3) = skew3(rl.sum_h);
+  jz.middleCols<3>(3) = frames::skew(rl.sum_h);
   jz.col(6) = rl.sum_h.cross(ev.up);
   jz.noalias() -= s_b * rl.sum_rf;
   to_y(jz, rl.j_fhub);
-  jz.leftCols<3>() = -m_bl * skew3(rl.sum_rh);
+  jz.leftCols<3>() = -m_bl * frames::skew(rl.sum_rh);
   jz.middleCols<3>(3) = rl.sum_q;
   jz.col(6) = rl.sum_q * ev.up;
   jz.noalias() -= s_b * rl.sum_rm;

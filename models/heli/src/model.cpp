@@ -70,8 +70,6 @@ void unpack(const Flat& v, State& s) noexcept {
   s.rotor.governor_integral_rad = v(kGov);
 }
 
-Eigen::Matrix3d skew3(const Vec3& a) noexcept { return frames::skew(a); }
-
 bool finite_inputs(const Inputs& in) noexcept {
   return std::isfinite(in.controls.theta0_rad) && std::isfinite(in.controls.theta1c_rad) &&
          std::isfinite(in.controls.theta1s_rad) && std::isfinite(in.controls.tail_collective_rad) &&
@@ -144,8 +142,8 @@ Model::Model(Params params)
   Eigen::Matrix<double, 6, 6> a;
   a.setZero();
   a.topLeftCorner<3, 3>() = fus_mass_kg_ * Eigen::Matrix3d::Identity();
-  a.topRightCorner<3, 3>() = -fus_mass_kg_ * skew3(fus_cg_body_m_);
-  a.bottomLeftCorner<3, 3>() = fus_mass_kg_ * skew3(fus_cg_body_m_);
+  a.topRightCorner<3, 3>() = -fus_mass_kg_ * frames::skew(fus_cg_body_m_);
+  a.bottomLeftCorner<3, 3>() = fus_mass_kg_ * frames::skew(fus_cg_body_m_);
   a.bottomRightCorner<3, 3>() = fus_inertia_kgm2_;
   mass_matrix_ = a;
 }
@@ -167,9 +165,6 @@ double Model::lock_number(double rho) const noexcept {
 // air, the main rotor (its blades' equations and hub loads, its inflow), the
 // tail rotor, the airframe, the engines; then the coupled accelerations of
 // fuselage, drivetrain and blades, solved together.
-
-using Jac = RotorJacobian;
-using Row7 = RotorRow;
 
 // What the orchestration reads: the body's motion relative to the hub's air
 // (body axes), each part's air relative to the hub's, and the main rotor's
@@ -352,13 +347,13 @@ Model::Accelerations Model::coupled_solve(const State& x, const Inputs& in, cons
   a7.topLeftCorner<6, 6>() = mass_matrix_;
   a7(6, 6) = m.drivetrain_inertia_kgm2;
   // Blade reactions, moved to the left-hand side.
-  Jac j_fb;
+  RotorJacobian j_fb;
   j_fb.noalias() = t_bh * rl.j_fhub;
   Eigen::Matrix3d perp = Eigen::Matrix3d::Identity() - up * up.transpose();
-  Jac j_mperp;
+  RotorJacobian j_mperp;
   j_mperp.noalias() = perp * rl.j_mhub;
   a7.topRows<3>() -= j_fb;
-  a7.middleRows<3>(3).noalias() -= skew3(r_hub) * j_fb;
+  a7.middleRows<3>(3).noalias() -= frames::skew(r_hub) * j_fb;
   a7.middleRows<3>(3).noalias() -= (sgn * t_bh) * j_mperp;
   a7.row(6).noalias() -= up.transpose() * rl.j_mhub;
   b7.head<3>() = f_total - fus_mass_kg_ * omega.cross(omega.cross(fus_cg_body_m_));
@@ -372,7 +367,7 @@ Model::Accelerations Model::coupled_solve(const State& x, const Inputs& in, cons
   } else {
     y = a7.partialPivLu().solve(b7);
   }
-  Row7 z;
+  RotorRow z;
   z.segment<3>(0) = (t_hb * (y.head<3>() - r_hub.cross(y.segment<3>(3)))).transpose();
   z.segment<3>(3) = (sgn * (t_hb * y.segment<3>(3))).transpose();
   z(6) = y(6);
